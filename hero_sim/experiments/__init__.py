@@ -1,0 +1,1 @@
+"""Running experiments: scenarios, the MuJoCo probe, the runner, results, recording."""

@@ -1,0 +1,1 @@
+"""The robot's senses: wrist sonar, the Table 4 sensing procedures, overhead vision."""
