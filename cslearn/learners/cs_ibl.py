@@ -1,0 +1,163 @@
+"""CS-IBL (Table 3, section 2.2): cost-sensitive instance-based learning.
+
+The five functions:
+
+* identify -- the saved examples (of classes not excluded) whose distance to the new
+  example is within ``d`` of the closest one's (distance with 0.5 for unknowns);
+* predict -- when, for an identified example, the upper bound of its distance is below the
+  lower bound of every example of another class (the conservative stopping rule), its
+  class; when no feature is left to measure, the class of the nearest example;
+* select -- among the identified examples that still have features the new object lacks,
+  the one maximising equation 1 (expected match success over expected match cost) times
+  the distance discount of equation 2; then its feature maximising P_ij / C(F_j). When no
+  identified example has a feature left, the examples of other classes that still block
+  the stopping rule are the candidates (their features are what can rule them out);
+* discriminate -- after a prediction error, while a saved example of another class is
+  within distance ``c`` of the new example (over the new example's features, 0.5 where the
+  saved one lacks a feature), measure the cheapest feature of the closest conflicting
+  example that the new object lacks, else the cheapest new feature;
+* update -- save the example only when the first prediction was wrong or absent.
+
+P_ij is the fraction of saved examples knowing F_j whose value matches example i's.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Hashable, Sequence
+
+import numpy as np
+
+from ..features import Feature
+from ..framework import Learner, ObjectState
+from .distance import distances, nearest_class
+
+
+class CSIBL(Learner):
+    """CS-IBL with match distance ``d`` and discrimination distance ``c`` (both 0: the
+    most cost-sensitive version, as in section 2.3)."""
+
+    name = "cs-ibl"
+    PARAMS = ("d", "c")
+
+    def __init__(self, features: Sequence[Feature], d: float = 0.0, c: float = 0.0):
+        super().__init__(features)
+        self.d = float(d)
+        self.c = float(c)
+        self._p_cache: tuple[int, list[np.ndarray]] | None = None
+
+    def _value_probabilities(self) -> list[np.ndarray]:
+        """Per feature: the fraction of saved examples (knowing it) in each branch code."""
+        lib = self.library
+        if self._p_cache is None or self._p_cache[0] != lib.version:
+            probs = []
+            codes = lib.codes
+            for j in range(len(self.features)):
+                col = codes[:, j]
+                col = col[col >= 0]
+                counts = np.bincount(col, minlength=int(lib.ncodes[j]) + 1).astype(float)
+                probs.append(counts / col.size if col.size else counts)
+            self._p_cache = (lib.version, probs)
+        return self._p_cache[1]
+
+    def identify(self, state: ObjectState) -> dict:
+        lib = self.library
+        idx = lib.indices_without(state.excluded)
+        dist = distances(lib, idx, state.values)
+        info = {"idx": idx, "dist": dist, "choice": None}
+        if idx.size == 0:
+            return info
+        # Distances compared as Euclidean distances (square roots of the sums).
+        now, low, high = np.sqrt(dist.now), np.sqrt(dist.low), np.sqrt(dist.high)
+        ident = np.flatnonzero(now <= now.min() + self.d + 1e-12)
+        info.update(now=now, low=low, high=high, ident=ident)
+        # Stopping rule: an identified example whose upper bound beats every other class.
+        labels = lib.labels[idx]
+        k = len(lib.classes)
+        class_low = np.full(k, np.inf)
+        np.minimum.at(class_low, labels, low)
+        winners = []
+        for i in ident:
+            others = np.delete(class_low, labels[i])
+            if high[i] < (others.min() if others.size else np.inf):
+                winners.append(i)
+        if winners:
+            best = min(winners, key=lambda i: (high[i], i))
+            info["label"] = lib.classes[labels[best]]
+            return info
+        cands = ident[dist.missing[ident].any(axis=1)]
+        if cands.size == 0:
+            chosen = ident[np.argmin(now[ident])]
+            blocking = np.flatnonzero((labels != labels[chosen]) & (low <= high[chosen] + 1e-12))
+            cands = blocking[dist.missing[blocking].any(axis=1)]
+        if cands.size:
+            info["choice"] = self._choose(state, idx, dist, now, cands)
+        return info
+
+    def _choose(self, state, idx, dist, now, cands) -> str:
+        """Equations 1 and 2 over the candidate examples; the chosen example's best feature."""
+        lib = self.library
+        probs = self._value_probabilities()
+        nf = len(self.features)
+        codes = lib.codes[idx[cands]]  # (m, F)
+        miss = dist.missing[cands]
+        p = np.zeros(codes.shape)
+        for j in np.flatnonzero(miss.any(axis=0)):
+            rows = miss[:, j]
+            p[rows, j] = probs[j][codes[rows, j]]
+        cost_cols = np.flatnonzero(miss.any(axis=0))
+        costs = np.full(nf, np.inf)
+        for j in cost_cols:
+            costs[j] = state.cost(self.features[j].name)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            key = np.where(costs > 0, p / np.where(costs > 0, costs, 1.0), np.inf)
+        key = np.where(miss, key, -np.inf)
+        order = np.argsort(-key, axis=1, kind="stable")  # decreasing P/C, ties by feature order
+        ps = np.take_along_axis(np.where(miss, p, 1.0), order, axis=1)
+        cs = np.take_along_axis(np.where(miss, costs[None, :], 0.0), order, axis=1)
+        before = np.cumprod(np.concatenate([np.ones((ps.shape[0], 1)), ps[:, :-1]], axis=1), axis=1)
+        success = ps.prod(axis=1)
+        expected_cost = (cs * before).sum(axis=1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratio = np.where(expected_cost > 0, success / np.where(expected_cost > 0, expected_cost, 1), np.inf)
+        d = now[cands]
+        discount = 1.0 - (d - d.min()) / (d.max() - d.min() + 1.0)
+        score = np.where(np.isinf(ratio), np.inf, ratio * discount)
+        # Best score; ties: nearer, then earlier example.
+        best = min(range(cands.size), key=lambda r: (-score[r], d[r], cands[r]))
+        return self.features[int(order[best, 0])].name
+
+    def predict(self, state: ObjectState, info: dict) -> str | None:
+        if "label" in info:
+            return info["label"]
+        if info["idx"].size and info["choice"] is None:
+            return nearest_class(self.library, info["idx"], info["now"])
+        return None
+
+    def select(self, state: ObjectState, info: dict) -> str | None:
+        return info["choice"]
+
+    def discriminate(self, state: ObjectState, error: bool) -> str | None:
+        if not error or not len(self.library):
+            return None
+        lib = self.library
+        idx = np.arange(len(lib))
+        values = {k: v for k, v in state.values.items() if k in lib.index}
+        _, diff = lib.differences(values, idx)
+        gap = np.sqrt((diff**2).sum(axis=1))
+        other = lib.labels != lib.class_index.get(state.correct, -1)
+        conflicting = np.flatnonzero(other & (gap <= self.c + 1e-9))
+        if not conflicting.size:
+            return None
+        dist = distances(lib, conflicting, state.values)
+        closest = conflicting[int(np.argmin(dist.now))]
+        row = lib.codes[closest]
+        theirs = [f for j, f in enumerate(self.features) if row[j] >= 0]
+        return state.cheapest(theirs) or state.cheapest(self.features)
+
+    def update(self, state: ObjectState, error: bool) -> bool:
+        if error:
+            self.library.add(self.new_example(state))
+        return error
+
+    def description(self) -> Hashable:
+        return len(self.library)  # the library only grows, so its size identifies it

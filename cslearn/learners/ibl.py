@@ -1,0 +1,43 @@
+"""IBL (section 2.2): nearest neighbour with Euclidean distance, as a framework instance.
+
+It measures every feature before predicting (a void class prediction until then),
+predicts the class of the nearest saved example (ties: most common, then alphabetical),
+and saves only the examples it mispredicted.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Hashable
+
+from ..framework import Learner, ObjectState
+from .distance import distances, nearest_class
+
+
+class IBL(Learner):
+    """IBL over the learner's features (no parameters)."""
+
+    name = "ibl"
+    PARAMS = ()
+
+    def identify(self, state: ObjectState):
+        return self.library.indices_without(state.excluded)
+
+    def predict(self, state: ObjectState, idx) -> str | None:
+        if state.untried(self.features):
+            return None  # measure everything first
+        d = distances(self.library, idx, state.values)
+        return nearest_class(self.library, idx, d.now)
+
+    def select(self, state: ObjectState, idx) -> str | None:
+        return state.cheapest(self.features)
+
+    def discriminate(self, state: ObjectState, error: bool) -> str | None:
+        return None  # every feature is known already
+
+    def update(self, state: ObjectState, error: bool) -> bool:
+        if error:
+            self.library.add(self.new_example(state))
+        return error
+
+    def description(self) -> Hashable:
+        return len(self.library)  # the library only grows, so its size identifies it

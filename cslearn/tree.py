@@ -1,0 +1,306 @@
+"""Decision trees over partial examples: information gain, node steps, full trees.
+
+The information gain of feature F over the examples S of a node treats the examples
+whose value of F is unknown as carrying no information (Tan 1991b: partial examples count
+in the measure but are otherwise ignored)::
+
+    I(F) = H(S) - sum_v p_v * H(S_v) - p_unknown * H(S)      (p over all of S)
+
+so a feature known for few examples scores low, and one that does not separate the
+examples that know it scores <= 0 and is never selected (Width becoming
+"non-discriminatory" in section 2.1.1).
+
+Following a measured value down the tree:
+
+* the branch whose examples have that value (numeric: within the expected error);
+* when no branch matches, the examples whose value is unknown, as a leaf predicting their
+  most common class; when there are none, the node's most common class;
+* option ``fallback="nearest"`` (the robot, Table 6 step 3f): a numeric value with no
+  matching branch follows the branch of the nearest known value instead.
+
+The lazy CS-ID3 path and the full tree built here use the same functions, so the tree a
+learner would build from its library classifies exactly as the learner does when costs
+do not depend on state.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Hashable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .features import Value
+from .library import UNKNOWN, UNSEEN, Library, majority
+from .measures import Measure, choose
+
+CostFn = Callable[[str], float]
+
+
+def _xlogx(c: np.ndarray) -> np.ndarray:
+    c = np.asarray(c, float)
+    out = np.zeros_like(c)
+    pos = c > 0
+    out[pos] = c[pos] * np.log2(c[pos])
+    return out
+
+
+def entropy_of(library: Library, idx: np.ndarray) -> float:
+    """Class entropy H(S) of the examples ``idx``."""
+    if idx.size == 0:
+        return 0.0
+    counts = np.bincount(library.labels[idx], minlength=len(library.classes))
+    n = idx.size
+    return float(np.log2(n) - _xlogx(counts).sum() / n)
+
+
+def gains(library: Library, idx: np.ndarray, cols: np.ndarray) -> np.ndarray:
+    """Information gain of each feature column in ``cols`` over the examples ``idx``.
+
+    One ``bincount`` over (feature, branch, class) triples computes every feature at once.
+    """
+    cols = np.asarray(cols, dtype=np.int64)
+    n = idx.size
+    if n == 0 or cols.size == 0:
+        return np.zeros(cols.size)
+    k = len(library.classes)
+    y = library.labels[idx]
+    h = entropy_of(library, idx)
+    if h == 0.0:
+        return np.zeros(cols.size)
+    sub = library.codes[idx][:, cols]  # (n, m)
+    nb = library.ncodes[cols]
+    offsets = np.concatenate(([0], np.cumsum(nb)[:-1]))
+    total = int(nb.sum())
+    known = sub >= 0
+    flat = ((offsets[None, :] + sub) * k + y[:, None])[known]
+    counts = np.bincount(flat, minlength=total * k).reshape(total, k)
+    n_v = counts.sum(axis=1)
+    per_branch = _xlogx(n_v) - _xlogx(counts).sum(axis=1)  # n_v * H(S_v)
+    feature_of_branch = np.repeat(np.arange(cols.size), nb)
+    weighted = np.bincount(feature_of_branch, weights=per_branch, minlength=cols.size)
+    n_unknown = n - known.sum(axis=0)
+    return h - weighted / n - (n_unknown / n) * h
+
+
+@dataclass(frozen=True)
+class Step:
+    """What a tree does at one node: stop with a class, or test a feature.
+
+    Attributes:
+        label: the class predicted when ``feature`` is None (None: no examples at all).
+        feature: the column to test next, or None at a leaf.
+    """
+
+    label: str | None
+    feature: int | None
+
+
+def node_step(
+    library: Library,
+    idx: np.ndarray,
+    candidates: np.ndarray,
+    measure: Measure,
+    costs: np.ndarray,
+) -> Step:
+    """Leaf or test at a node (Table 2: predict when one class or no feature with I > 0)."""
+    if idx.size == 0:
+        return Step(None, None)
+    labels = library.labels[idx]
+    if (labels == labels[0]).all() or candidates.size == 0:
+        return Step(majority(library, idx), None)
+    g = gains(library, idx, candidates)
+    pos = choose(g, costs, measure)
+    if pos is None:
+        return Step(majority(library, idx), None)
+    return Step(None, int(candidates[pos]))
+
+
+@dataclass(frozen=True)
+class Follow:
+    """Where a measured value leads: a child node (``leaf`` False) or a fallback leaf."""
+
+    idx: np.ndarray
+    leaf: bool
+
+
+def follow(
+    library: Library, idx: np.ndarray, col: int, value: Value | None, fallback: str = "unknown"
+) -> Follow:
+    """The examples a value of feature ``col`` leads to from the node ``idx`` (see module doc)."""
+    codes = library.codes[idx, col]
+    code = library.code_of(col, value)
+    if code >= 0:
+        child = idx[codes == code]
+        if child.size:
+            return Follow(child, False)
+    if fallback == "nearest" and library.numeric_mask[col] and value is not None:
+        known = codes >= 0
+        if known.any():
+            vals = library.nums[idx[known], col]
+            nearest = int(np.argmin(np.abs(vals - float(value))))
+            target = codes[known][nearest]
+            return Follow(idx[codes == target], False)
+    unknown = idx[codes == UNKNOWN]
+    if unknown.size:
+        return Follow(unknown, True)
+    return Follow(idx, True)
+
+
+# ---- full trees ---------------------------------------------------------------------------
+@dataclass
+class Node:
+    """A node of a full tree.
+
+    Attributes:
+        label: the class predicted here (leaves), or the node's most common class.
+        feature: the tested feature's name (None at a leaf).
+        branches: branch code -> (representative value, child node). The representative is
+            the value of the earliest saved example in the branch, stable as examples come.
+        unknown: the leaf for values matching no branch (examples with unknown value).
+        size: how many examples reached the node.
+    """
+
+    label: str | None
+    feature: str | None = None
+    branches: dict[int, tuple[Value, "Node"]] = field(default_factory=dict)
+    unknown: "Node | None" = None
+    size: int = 0
+
+    @property
+    def is_leaf(self) -> bool:
+        return self.feature is None
+
+
+def build_tree(
+    library: Library,
+    measure: Measure,
+    cost_fn: CostFn | None = None,
+    idx: np.ndarray | None = None,
+    candidates: Sequence[str] | None = None,
+) -> Node:
+    """Build the whole tree from ``library`` (ID3 style, with any selection measure).
+
+    Args:
+        library: the saved (partial) examples.
+        measure: a selection measure from :mod:`cslearn.measures`.
+        cost_fn: feature name -> cost used by the measure (default: each feature's base cost).
+        idx: the examples to use (default: all); e.g. without the classes that failed.
+        candidates: the features that may be tested (default: all).
+    """
+    if cost_fn is None:
+        costs = np.array([f.cost for f in library.features], float)
+    else:
+        costs = np.array([float(cost_fn(f.name)) for f in library.features], float)
+    if idx is None:
+        idx = np.arange(len(library))
+    if candidates is None:
+        cand = np.arange(len(library.features))
+    else:
+        cand = np.array([library.index[c] for c in candidates], dtype=np.int64)
+    return _build(library, np.asarray(idx), cand, measure, costs)
+
+
+def _build(library, idx, cand, measure, costs) -> Node:
+    step = node_step(library, idx, cand, measure, costs[cand])
+    if step.feature is None:
+        return Node(label=step.label, size=int(idx.size))
+    col = step.feature
+    node = Node(label=majority(library, idx), feature=library.features[col].name, size=int(idx.size))
+    rest = cand[cand != col]
+    codes = library.codes[idx, col]
+    for code in np.unique(codes[codes >= 0]):
+        child = idx[codes == code]
+        rep_row = child.min()
+        rep = library.examples[rep_row].values[node.feature]
+        node.branches[int(code)] = (rep, _build(library, child, rest, measure, costs))
+    unknown = idx[codes == UNKNOWN]
+    if unknown.size:
+        node.unknown = Node(label=majority(library, unknown), size=int(unknown.size))
+    return node
+
+
+def signature(node: Node) -> Hashable:
+    """A canonical description of a tree: its tests, branches and leaf classes.
+
+    Two trees with equal signatures classify every object the same way through the same
+    tests; the convergence rule compares these.
+    """
+    if node.is_leaf:
+        return ("leaf", node.label)
+    branches = tuple(
+        sorted(((_value_key(rep), signature(child)) for rep, child in node.branches.values()),
+               key=lambda t: t[0])
+    )
+    unknown = signature(node.unknown) if node.unknown is not None else None
+    return (node.feature, branches, unknown)
+
+
+def _value_key(v: Value) -> tuple:
+    if isinstance(v, bool):
+        return (0, str(v))
+    if isinstance(v, (int, float)):
+        return (1, f"{float(v):.6g}")
+    return (2, str(v))
+
+
+def depth(node: Node) -> int:
+    """Number of tests on the longest path."""
+    if node.is_leaf:
+        return 0
+    kids = [c for _, c in node.branches.values()]
+    return 1 + max((depth(c) for c in kids), default=0)
+
+
+def count_nodes(node: Node) -> int:
+    if node.is_leaf:
+        return 1
+    return 1 + sum(count_nodes(c) for _, c in node.branches.values()) + (node.unknown is not None)
+
+
+def classify(node: Node, library: Library, probe, fallback: str = "unknown") -> tuple[str | None, float, list[str]]:
+    """Classify the object in front of ``probe`` with a full tree, paying through the probe.
+
+    Used to compare trees on the same descriptions (I^2/C against I only): the cost is what
+    the probe charged for the tests on the path.
+
+    Returns:
+        (predicted class, cost paid, names of the features tested).
+    """
+    known: dict[str, Value] = {}
+    cost = 0.0
+    tested: list[str] = []
+    while not node.is_leaf:
+        name = node.feature
+        if name not in known:
+            cost += float(probe.cost(name))
+            m = probe.measure(name)
+            known.update(m.values)
+        tested.append(name)
+        node = _child(node, library, name, known.get(name), fallback)
+    return node.label, cost, tested
+
+
+def _child(node: Node, library: Library, name: str, value: Value | None, fallback: str) -> Node:
+    col = library.index[name]
+    code = library.code_of(col, value)
+    if code in node.branches:
+        return node.branches[code][1]
+    if fallback == "nearest" and library.numeric_mask[col] and value is not None and node.branches:
+        reps = list(node.branches.values())
+        best = min(reps, key=lambda rc: abs(float(rc[0]) - float(value)))
+        return best[1]
+    if code != UNSEEN and code >= 0:
+        pass  # a known value no example at this node has: same as unseen here
+    if node.unknown is not None:
+        return node.unknown
+    return Node(label=node.label)
+
+
+def tree_cost(node: Node, library: Library, probes, fallback: str = "unknown") -> float:
+    """Mean cost the tree pays to classify each object of ``probes`` (an iterable of probes)."""
+    total, n = 0.0, 0
+    for p in probes:
+        total += classify(node, library, p, fallback)[1]
+        n += 1
+    return total / n if n else 0.0
