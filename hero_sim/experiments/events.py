@@ -27,7 +27,9 @@ class RunStarted:
     objects: Sequence[str]            # the object order of this run (slugs)
     body_names: Sequence[str]         # names of the bodies in BodyFrame arrays
     meshes: Mapping[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
-    # mesh name -> (vertices (n,3) metres in body frame, faces (m,3) int); for the 3-D view
+    # mesh name -> (vertices (n,3) metres in body frame, faces (m,3) int); for the 3-D view.
+    # Name "<body>" or "<body>/<part>" attaches the mesh to that body of body_names; any
+    # other name is static scenery in world coordinates (floor, waste box).
 
 
 @dataclass(frozen=True)
@@ -36,6 +38,9 @@ class ObjectStarted:
     slug: str
     sim_time: float                   # the run's simulated clock (s) when it starts
     cost_so_far: float
+    meshes: Mapping[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
+    # this object's meshes, same form as RunStarted.meshes (key "object" or "object/<part>",
+    # body frame); each object of a run has its own shape, so they come with the object
 
 
 @dataclass(frozen=True)
