@@ -1,0 +1,260 @@
+"""The HERO robot in a compiled scene: base placement, analytic arm IK, posing the sonar.
+
+The arm (``models/hero/robot.xml``) is a shoulder yaw followed by three pitch joints
+(shoulder, elbow, wrist) in one vertical plane and a wrist roll about the tool axis.
+Every tool pose whose axis lies in the arm's vertical plane therefore has a closed-form
+solution: yaw aims the plane, a two-link triangle places the wrist, the wrist pitch sets
+the tool's elevation. The tool is either the sonar site (beam = tool axis) or the
+gripper's ``pinch_site``; both lie on the tool axis.
+
+Pitch angles here are *downward* elevations (positive tips the link below horizontal),
+because the pitch joints turn about +y.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+ARM_JOINTS = ("shoulder_yaw", "shoulder_pitch", "elbow", "wrist_pitch", "wrist_roll")
+BASE_JOINTS = ("base_x", "base_y", "base_yaw")
+GRIPPER_OPEN = 0.0445  # metres per finger: 89 mm (3.5 in) between the pads
+
+
+@dataclass(frozen=True)
+class SonarPose:
+    """Where :meth:`Robot.pose_sonar` really put the sonar.
+
+    Attributes:
+        origin: the sonar site's world position (m), read back after kinematics.
+        direction: the beam axis (the site's +z), a unit vector in the world frame.
+        ok: False when the requested pose was out of reach and the arm was clamped.
+        base: the base pose used, ``(x, y, yaw)`` in metres and radians.
+    """
+
+    origin: np.ndarray
+    direction: np.ndarray
+    ok: bool
+    base: tuple[float, float, float]
+
+
+class Robot:
+    """Kinematic access to the robot of a compiled CS-HERO scene.
+
+    Args:
+        model: the compiled scene (``models/hero/scene.xml`` plus any object).
+        data: its data; poses are written into ``data.qpos`` (and the matching position
+            set points into ``data.ctrl``, so a following physics step holds them).
+    """
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData):
+        self.model, self.data = model, data
+        self._base_q = [int(model.joint(n).qposadr[0]) for n in BASE_JOINTS]
+        self._arm_q = [int(model.joint(n).qposadr[0]) for n in ARM_JOINTS]
+        self._arm_v = [int(model.joint(n).dofadr[0]) for n in ARM_JOINTS]
+        self._base_v = [int(model.joint(n).dofadr[0]) for n in BASE_JOINTS]
+        self._finger_q = [int(model.joint(n).qposadr[0]) for n in ("finger_left", "finger_right")]
+        self._finger_v = [int(model.joint(n).dofadr[0]) for n in ("finger_left", "finger_right")]
+        self._base_u = [int(model.actuator(n).id) for n in BASE_JOINTS]
+        self._arm_u = [int(model.actuator(n).id) for n in ARM_JOINTS]
+        self.gripper_actuator = int(model.actuator("gripper").id)
+        self.sonar_site = int(model.site("sonar").id)
+        self.pinch_site = int(model.site("pinch_site").id)
+        self.hand_body = int(model.body("hand").id)
+        self._arm_range = [tuple(model.jnt_range[model.joint(n).id]) for n in ARM_JOINTS]
+
+        # Arm geometry, read from the compiled model so the XML stays the one source.
+        wrist = model.body("wrist")
+        hand = model.body("hand")
+        self._shoulder = tuple(model.body("shoulder").pos)  # in the base frame
+        self._l1 = float(model.body("forearm").pos[0])
+        self._l2 = float(wrist.pos[0])
+        self.tool_length = {
+            "sonar": float(hand.pos[0] + model.site_pos[self.sonar_site][0]),
+            "pinch": float(hand.pos[0] + model.site_pos[self.pinch_site][0]),
+        }
+        self._reach = self._l1 + self._l2
+        self.preferred_reach = 0.30  # wrist distance from the shoulder axis when placing
+
+    # ----------------------------------------------------------------- the base
+    @property
+    def base_pose(self) -> tuple[float, float, float]:
+        """The base's ``(x, y, yaw)`` (m, rad) from its planar joints."""
+        q = self.data.qpos
+        return (float(q[self._base_q[0]]), float(q[self._base_q[1]]), float(q[self._base_q[2]]))
+
+    def set_base_pose(self, x: float, y: float, yaw: float) -> None:
+        """Move the base kinematically to ``(x, y, yaw)`` and hold it there.
+
+        Sets the planar joints, zeroes their velocities and moves the base servos' set
+        points, so physics steps afterwards keep the base where it was put. Call
+        ``mj_forward`` or ``mj_kinematics`` before reading positions.
+        """
+        q, v, u = self.data.qpos, self.data.qvel, self.data.ctrl
+        for i, val in zip(range(3), (x, y, yaw)):
+            q[self._base_q[i]] = val
+            v[self._base_v[i]] = 0.0
+            u[self._base_u[i]] = val
+
+    # ------------------------------------------------------------------ the arm
+    @property
+    def arm_qpos(self) -> np.ndarray:
+        """The five arm joint angles (rad) in the order of :data:`ARM_JOINTS`."""
+        return self.data.qpos[self._arm_q].copy()
+
+    def set_arm(self, q, hold: bool = True) -> None:
+        """Set the arm's joints kinematically (and, if ``hold``, their servo set points)."""
+        qpos, qvel, ctrl = self.data.qpos, self.data.qvel, self.data.ctrl
+        for i in range(5):
+            qpos[self._arm_q[i]] = q[i]
+            qvel[self._arm_v[i]] = 0.0
+            if hold:
+                ctrl[self._arm_u[i]] = q[i]
+
+    def command_arm(self, q) -> None:
+        """Send the five arm joint set points to the position servos."""
+        ctrl = self.data.ctrl
+        for i in range(5):
+            ctrl[self._arm_u[i]] = q[i]
+
+    def set_gripper(self, opening: float, kinematic: bool = False) -> None:
+        """Command the per-finger opening (m, 0 to :data:`GRIPPER_OPEN`).
+
+        With ``kinematic`` the fingers are also put there at once (no physics).
+        """
+        opening = min(max(opening, 0.0), GRIPPER_OPEN)
+        self.data.ctrl[self.gripper_actuator] = opening
+        if kinematic:
+            for qa, va in zip(self._finger_q, self._finger_v):
+                self.data.qpos[qa] = opening
+                self.data.qvel[va] = 0.0
+
+    @property
+    def gripper_opening(self) -> float:
+        """The mean finger opening (m per finger)."""
+        q = self.data.qpos
+        return 0.5 * float(q[self._finger_q[0]] + q[self._finger_q[1]])
+
+    def arm_ik(self, point, pitch: float, roll: float = 0.0, tool: str = "pinch",
+               base: tuple[float, float, float] | None = None):
+        """Joint angles that put a tool point at ``point`` with the given pitch.
+
+        The tool axis is taken in the vertical plane through the shoulder axis and the
+        point, ``pitch`` radians below horizontal (``pi/2`` points straight down).
+
+        Args:
+            point: world position (m) of the tool point.
+            pitch: downward elevation of the tool axis (rad).
+            roll: wrist roll (rad); 0 keeps the fingers closing horizontally across
+                the arm plane.
+            tool: ``"pinch"`` or ``"sonar"``.
+            base: base pose to solve for; the current one by default.
+
+        Returns:
+            ``(q, ok)``: five joint angles, clamped to the joint ranges, and whether the
+            pose was reachable without clamping.
+        """
+        bx, by, byaw = self.base_pose if base is None else base
+        c, s = math.cos(byaw), math.sin(byaw)
+        dx, dy = point[0] - bx, point[1] - by
+        # The point in the base frame, relative to the shoulder.
+        px = c * dx + s * dy - self._shoulder[0]
+        py = -s * dx + c * dy - self._shoulder[1]
+        pz = point[2] - self._shoulder[2]
+        yaw = math.atan2(py, px) if px * px + py * py > 1e-12 else 0.0
+        r = math.hypot(px, py)
+        q, ok = self._plane_ik(r, pz, pitch, self.tool_length[tool])
+        return [yaw, q[0], q[1], q[2], roll], ok and self._in_range(yaw, 0)
+
+    def _in_range(self, value: float, joint: int) -> bool:
+        lo, hi = self._arm_range[joint]
+        return lo <= value <= hi
+
+    def _plane_ik(self, r: float, z: float, pitch: float, tool_length: float):
+        """Shoulder pitch, elbow and wrist pitch for a tool point at (r, z) in the arm plane.
+
+        ``r`` is horizontal distance from the shoulder axis, ``z`` height above the
+        shoulder. Elbow-up solution; out-of-reach targets are stretched toward.
+        """
+        cp, sp = math.cos(pitch), math.sin(pitch)
+        wr, wz = r - tool_length * cp, z + tool_length * sp  # wrist pitch axis
+        l1, l2 = self._l1, self._l2
+        dist2 = wr * wr + wz * wz
+        cos_el = (dist2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)
+        ok = -1.0 <= cos_el <= 1.0
+        cos_el = min(1.0, max(-1.0, cos_el))
+        elbow = math.acos(cos_el)
+        gamma = math.atan2(-wz, wr)
+        beta = math.atan2(l2 * math.sin(elbow), l1 + l2 * cos_el)
+        shoulder = gamma - beta
+        wrist = pitch - shoulder - elbow
+        q = [shoulder, elbow, wrist]
+        for i in range(3):
+            lo, hi = self._arm_range[i + 1]
+            if not lo <= q[i] <= hi:
+                ok = False
+                q[i] = min(hi, max(lo, q[i]))
+        return q, ok
+
+    # ---------------------------------------------------------------- the sonar
+    def pose_sonar(self, origin, direction, heading: float | None = None) -> SonarPose:
+        """Place base and arm so the sonar site sits at ``origin`` beaming along ``direction``.
+
+        The base turns to face the beam's horizontal direction and stands so that the
+        wrist is at a comfortable reach (shoulder yaw 0, wrist roll 0). For a vertical
+        beam the base keeps facing ``heading`` (rad, world frame), by default the
+        direction from where the base stands to ``origin``. Kinematic only: one
+        ``mj_kinematics`` call, no physics.
+
+        Args:
+            origin: wanted sonar position, world frame (m).
+            direction: wanted beam direction, world frame (need not be unit length).
+            heading: base heading for (near-)vertical beams.
+
+        Returns:
+            Where the sonar really is, whether the pose was reachable, and the base pose.
+        """
+        ox, oy, oz = float(origin[0]), float(origin[1]), float(origin[2])
+        dx, dy, dz = float(direction[0]), float(direction[1]), float(direction[2])
+        norm = math.sqrt(dx * dx + dy * dy + dz * dz)
+        dx, dy, dz = dx / norm, dy / norm, dz / norm
+        horizontal = math.hypot(dx, dy)
+        if horizontal > 1e-6:
+            yaw = math.atan2(dy, dx)
+        elif heading is not None:
+            yaw = heading
+        else:
+            bx, by, _ = self.base_pose
+            yaw = math.atan2(oy - by, ox - bx)
+        pitch = math.atan2(-dz, horizontal)
+        ls = self.tool_length["sonar"]
+        # Wrist pitch axis behind the sonar along the beam; its height fixes how far
+        # out the wrist may stand.
+        wz = oz - ls * dz - self._shoulder[2]
+        max_r2 = (0.98 * self._reach) ** 2 - wz * wz
+        reach = min(self.preferred_reach, math.sqrt(max_r2)) if max_r2 > 0.0 else 0.0
+        reach = max(reach, 0.12)  # keep the wrist clear of the torso
+        c, s = math.cos(yaw), math.sin(yaw)
+        r = reach + ls * horizontal  # sonar distance from the shoulder axis, in plane
+        sx = ox - r * c  # shoulder axis, world frame
+        sy = oy - r * s
+        bx = sx - c * self._shoulder[0] + s * self._shoulder[1]
+        by = sy - s * self._shoulder[0] - c * self._shoulder[1]
+        self.set_base_pose(bx, by, yaw)
+        (q1, q2, q3), ok = self._plane_ik(r, oz - self._shoulder[2], pitch, ls)
+        self.set_arm((0.0, q1, q2, q3, 0.0))
+        mujoco.mj_kinematics(self.model, self.data)
+        xmat = self.data.site_xmat[self.sonar_site]
+        return SonarPose(
+            origin=self.data.site_xpos[self.sonar_site].copy(),
+            direction=np.array((xmat[2], xmat[5], xmat[8])),
+            ok=ok,
+            base=(bx, by, yaw),
+        )
+
+    def site_pose(self, site: int) -> tuple[np.ndarray, np.ndarray]:
+        """World position and rotation matrix (3x3) of a site after the last kinematics."""
+        return self.data.site_xpos[site].copy(), self.data.site_xmat[site].reshape(3, 3).copy()
