@@ -1,0 +1,101 @@
+"""``cshero run [SCENARIO] [--learner NAME ...] [--seed N] [--json PATH]``.
+
+Runs a scenario and prints its tables. With ``--json PATH`` the result document is written
+to PATH; with ``--json -`` it goes to stdout and the tables go to stderr. MuJoCo is only
+imported by the robot kind's runner, never here.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import importlib
+import sys
+
+from cslearn.errors import UnknownNameError
+
+# The scenario `cshero run` runs when none is named (the lead switches it to "quickstart").
+DEFAULT_SCENARIO = "simple_example"
+
+# kind -> "module:function". The function takes (scenario, learners, seed) and returns
+# (result document, human-readable text).
+KIND_RUNNERS = {
+    "simple": "hero_sim.commands.run:_run_simple",
+    "synthetic": "hero_sim.commands.run:_run_synthetic",
+    "robot": "hero_sim.experiments.runner:run_for_cli",
+}
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("scenario", nargs="?", default=None, metavar="SCENARIO",
+                        help=f"scenario name (scenarios/NAME.toml) or path; default {DEFAULT_SCENARIO}")
+    parser.add_argument("--learner", action="append", default=None, metavar="NAME",
+                        help="run only this learner (repeatable): cs-id3, id3, cs-ibl, ibl")
+    parser.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
+    parser.add_argument("--json", default=None, metavar="PATH",
+                        help="write the result document to PATH ('-': stdout, tables to stderr)")
+
+
+def main(args: argparse.Namespace) -> int:
+    from cslearn.learners import LEARNERS
+    from hero_sim.experiments import results as res
+    from hero_sim.experiments.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario or DEFAULT_SCENARIO)
+    learners = tuple(scenario.learners)
+    if args.learner:
+        for name in args.learner:
+            if name not in LEARNERS:
+                raise UnknownNameError("learner", name, LEARNERS, where="--learner")
+        learners = tuple(dict.fromkeys(args.learner))
+    seed = scenario.seed if args.seed is None else args.seed
+    if seed < 0:
+        raise UnknownNameError("seed", str(seed), ["an integer >= 0"], where="--seed")
+    scenario = dataclasses.replace(scenario, seed=seed)
+    module_name, func_name = KIND_RUNNERS[scenario.kind].split(":")
+    runner = getattr(importlib.import_module(module_name), func_name)
+    doc, text = runner(scenario, learners, seed)
+    human = sys.stderr if args.json == "-" else sys.stdout
+    res.print_human(text, human)
+    if args.json:
+        res.write_json(doc, args.json)
+        if args.json != "-":
+            print(f"result document written to {args.json}", file=human)
+    return 0
+
+
+def _run_simple(scenario, learners, seed):
+    from hero_sim.experiments import results as res
+    from hero_sim.experiments.table_runs import run_simple
+
+    doc, runs = run_simple(scenario, learners, seed)
+    parts = [f"{scenario.name}: {scenario.description}".rstrip(": "), ""]
+    for name in learners:
+        parts.append(res.format_trace(name, doc["learners"][name], runs[name].prefix))
+        parts.append("")
+    parts.append("Prior to convergence (window "
+                 f"{scenario.window} objects without error or description change):")
+    parts.append(res.format_learners(doc["learners"]))
+    return doc, "\n".join(parts)
+
+
+def _run_synthetic(scenario, learners, seed):
+    from hero_sim.experiments import results as res
+    from hero_sim.experiments.table_runs import run_synthetic, stderr_progress
+
+    progress = stderr_progress()
+    doc, seconds = run_synthetic(scenario, learners, seed, progress)
+    if progress:
+        sys.stderr.write("\n")
+    parts = [f"{scenario.name}: {scenario.description}".rstrip(": "),
+             f"concept {scenario.concept}; {scenario.runs} runs per cell; means over runs; "
+             f"window {scenario.window}, max {scenario.max_objects} objects", ""]
+    if "cells" in doc:
+        parts.append(res.format_cells(doc["cells"]))
+        parts.append("")
+        for s in doc.get("statements", []):
+            parts.append(f"[{'holds' if s['holds'] else 'FAILS'}] {s['statement']}: {s['detail']}")
+    else:
+        parts.append(res.format_learners(doc["learners"], doc.get("optimal_cost")))
+    parts.append(f"wall time {seconds:.1f} s")
+    return doc, "\n".join(parts)
