@@ -77,11 +77,12 @@ class ObjectRecord:
     values: dict[str, Value] = field(default_factory=dict)
     saved: bool = False
     library_size: int = 0
+    first_attempt_success: bool = False
 
     @property
     def error(self) -> bool:
-        """The first prediction was wrong or absent (section 2.1.1 counts no-prediction)."""
-        return self.predicted is None or self.predicted != self.correct
+        """The first prediction was absent or its attempt failed (2.1.1 counts no-prediction)."""
+        return not self.first_attempt_success
 
     @property
     def measure_cost(self) -> float:
@@ -261,7 +262,10 @@ def run_object(
                           cause=str(att.cause), guessed=guessed)
         )
         if att.success:
-            state.correct = label
+            # The probe may name the class canonically (the robot's "Front-Wrap@6in,*"
+            # for an attempt from 90 deg); the example is saved under that name.
+            state.correct = att.label or label
+            record.first_attempt_success = len(record.attempts) == 1 and record.predicted is not None
             break
         state.excluded = state.excluded | {label}
         guessed = False
