@@ -90,7 +90,7 @@ def test_entity_paths_name_what_they_hold(recorded):
     } | {f"plots/{k}" for k in PLOT_SERIES}
     assert expected <= paths, sorted(expected - paths)
     assert {f"world/robot/{b}/mesh" for b in ROBOT_BODIES} <= set(summary["meshes"])
-    assert summary["has_blueprint"]
+    assert summary["has_blueprint"] and summary["complete"]
     assert summary["application_id"] == "cshero"
 
 
@@ -204,3 +204,32 @@ def test_unwritable_path_and_unreadable_file_raise_cshero_errors(tmp_path):
         read_recording(tmp_path / "missing.rrd")
     with pytest.raises(CSHeroError, match="not a readable Rerun recording"):
         read_recording(blocker)
+
+
+KILLED_RUN = """
+import os, sys
+from hero_sim.experiments import events as ev
+from hero_sim.experiments.recording import RerunRecorder
+from hero_sim.experiments.synthetic_run import SyntheticRunSize, synthetic_events
+recorder = RerunRecorder(sys.argv[1], "synthetic", 0)
+for e in synthetic_events(SyntheticRunSize(objects=4, procedures=1, pings=5, rays=4)):
+    recorder(e)
+    if isinstance(e, ev.PingRecord) and e.sim_time > 0 and recorder._obj == 2:
+        os._exit(9)  # killed in the middle of the third object
+"""
+
+
+def test_a_killed_run_leaves_its_finished_objects_readable(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    path = tmp_path / "killed.rrd"
+    repo = Path(__file__).resolve().parents[1]
+    proc = subprocess.run([sys.executable, "-c", KILLED_RUN, str(path)], cwd=repo,
+                          capture_output=True, text=True)
+    assert proc.returncode == 9, proc.stderr
+    summary = read_recording(path)
+    assert not summary["complete"]
+    assert summary["objects"][:2] == [0, 1]
+    assert summary["plots"]["library_size"] == [1, 2]

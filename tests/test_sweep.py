@@ -307,3 +307,23 @@ def test_run_spec_pickles_and_keys_must_be_unique():
     assert pickle.loads(pickle.dumps(spec)) == spec and spec.key == "cs-id3/2"
     with pytest.raises(ValueError, match="unique"):
         run_sweep(specs(2) + specs(1), fake_run, SerialExecutor(), progress=False)
+
+
+def test_command_line_flags_become_sweep_options():
+    import argparse
+
+    parser = argparse.ArgumentParser()
+    sw.add_sweep_arguments(parser)
+    opts = sw.sweep_options(parser.parse_args([]))
+    assert opts == sw.SweepOptions()
+    assert opts.recording_paths(["a", "b"], "quickstart", 0) == [
+        Path("runs/quickstart-0.rrd"), None]
+    opts = sw.sweep_options(parser.parse_args(
+        "--no-rrd --workers 3 --resume --quiet --record-first 4".split()))
+    assert (opts.record, opts.workers, opts.resume, opts.quiet) == (False, 3, True, True)
+    assert opts.recording_paths(["a"], "q", 0) == [None]
+    assert isinstance(opts.make_executor(), ProcessExecutor)
+    for bad, message in (("--no-rrd --rrd x.rrd", "contradict"), ("--workers 0", "at least 1"),
+                         ("--address auto", "--executor ray"), ("--record-first -2", "-1")):
+        with pytest.raises(CSHeroError, match=message):
+            sw.sweep_options(parser.parse_args(bad.split()))

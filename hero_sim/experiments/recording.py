@@ -29,15 +29,18 @@ object's index in the run). Everything temporal is stamped on both.
 
 Why it is cheap: the high-rate events (body frames, pings, log lines) are buffered and
 sent as columns (``send_columns``) when an object finishes, one chunk per entity, instead
-of one ``log`` call per event; a ping costs ~15 us that way against ~300 us logged one by
-one (see ``tools/bench_recording.py``). A run killed mid-object loses that object's
-buffered high-rate data; everything of finished objects is in the file.
+of one ``log`` call per event: a ping of 30 rays costs ~13 us that way against ~330 us
+logged on its own, and a full object (800 pings, 1 200 frames of 12 bodies) records in
+~40 ms (``tools/bench_recording.py``). Each finished object is flushed to the file, so
+a run killed mid-object loses only that object's data: the file (without its footer)
+still reads back with everything up to the last finished object.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -383,7 +386,8 @@ class RerunRecorder:
                            ("cost_per_object", e.cost),
                            ("library_size", e.library_size)):
             self._rec.log(f"plots/{key}", rr.Scalars([float(value)]))
-        self._flush_buffers()
+        # Push finished objects to disk: a run killed later still leaves them readable.
+        self.flush()
 
     def _on_run_finished(self, e: ev.RunFinished) -> None:
         self._buffer_text(self._time, "INFO",
@@ -537,6 +541,7 @@ def read_recording(path: str | Path) -> dict[str, Any]:
     Returns:
         A dict with
         ``application_id``, ``recording_id``, ``has_blueprint`` (bool),
+        ``complete`` (False when the writer was killed before closing the file),
         ``entity_paths`` (sorted, without the leading ``/``),
         ``objects`` (sorted distinct values on the ``object`` timeline),
         ``sim_time_range`` ((min, max) seconds or None),
@@ -558,7 +563,11 @@ def read_recording(path: str | Path) -> dict[str, Any]:
     if not path.is_file():
         raise CSHeroError(f"no recording at {path}; run `cshero run` without --no-rrd first")
     try:
-        reader = RrdReader(str(path))
+        with warnings.catch_warnings(record=True) as caught:
+            # A file whose writer was killed has no footer; say so in the summary instead.
+            warnings.simplefilter("always")
+            reader = RrdReader(str(path))
+        complete = not any("no footer" in str(w.message) for w in caught)
         stores = reader.recordings()
         if not stores:
             raise CSHeroError(f"{path} holds no recording")
@@ -635,6 +644,7 @@ def read_recording(path: str | Path) -> dict[str, Any]:
         "application_id": stores[0].application_id,
         "recording_id": stores[0].recording_id,
         "has_blueprint": bool(reader.blueprints()),
+        "complete": complete,
         "entity_paths": sorted(paths),
         "objects": sorted(objects),
         "sim_time_range": (min(times), max(times)) if times else None,

@@ -670,3 +670,77 @@ def _raise_failure(failure: _Failure) -> Exception:
     return SweepRunError(f"run {failure.key} failed with {failure.type_name}: "
                          f"{failure.message}\n--- worker traceback ---\n{failure.trace}")
 
+
+
+# ---------------------------------------------------------------------- command line
+@dataclass(frozen=True)
+class SweepOptions:
+    """What the sweep and recording flags of ``cshero run`` asked for."""
+
+    record: bool = True
+    rrd: str | None = None
+    record_first: int | None = DEFAULT_RECORD_FIRST
+    executor: str = "process"
+    workers: int | None = None
+    address: str | None = None
+    resume: bool = False
+    quiet: bool = False
+
+    def make_executor(self) -> SerialExecutor | ProcessExecutor | RayExecutor:
+        return make_executor(self.executor, self.workers, self.address)
+
+    def recording_paths(self, keys: Sequence[str], scenario: str, seed: int,
+                        runs_dir: str | Path = DEFAULT_RUNS_DIR) -> list[Path | None]:
+        return recording_paths(keys, scenario, seed, rrd=self.rrd, record=self.record,
+                               record_first=self.record_first, runs_dir=runs_dir)
+
+
+def add_sweep_arguments(parser) -> None:
+    """Add ``--no-rrd --rrd --record-first --workers --executor --address --resume
+    --quiet`` to an argparse parser (``cshero run`` uses them)."""
+    rec = parser.add_argument_group("recording")
+    rec.add_argument("--no-rrd", action="store_true",
+                     help="write no Rerun recording")
+    rec.add_argument("--rrd", default=None, metavar="PATH",
+                     help="recording path (default runs/<scenario>-<seed>.rrd; with several "
+                          "recorded runs each gets its run key as a suffix)")
+    rec.add_argument("--record-first", type=int, default=DEFAULT_RECORD_FIRST, metavar="N",
+                     help=f"record only the first N runs of a sweep (default "
+                          f"{DEFAULT_RECORD_FIRST}; -1: all)")
+    run = parser.add_argument_group("sweeps")
+    run.add_argument("--workers", type=int, default=None, metavar="N",
+                     help="parallel runs (default: the number of cores; 1: in-process)")
+    run.add_argument("--executor", choices=("process", "ray", "serial"), default="process",
+                     help="where runs go: a local process pool (default), Ray, or serial")
+    run.add_argument("--address", default=None, metavar="ADDR",
+                     help="Ray cluster address for --executor ray (default: a local "
+                          "instance; e.g. auto, host:6379, ray://host:10001)")
+    run.add_argument("--resume", action="store_true",
+                     help="continue an interrupted sweep from its .jsonl, skipping "
+                          "finished runs")
+    run.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def sweep_options(args) -> SweepOptions:
+    """The :class:`SweepOptions` of parsed arguments, checked.
+
+    Raises:
+        CSHeroError: contradictory or out-of-range flags.
+    """
+    if getattr(args, "no_rrd", False) and getattr(args, "rrd", None):
+        raise CSHeroError("--rrd PATH and --no-rrd contradict each other; give one of them")
+    workers = getattr(args, "workers", None)
+    if workers is not None and workers < 1:
+        raise CSHeroError(f"--workers must be at least 1, not {workers}")
+    executor = getattr(args, "executor", "process")
+    address = getattr(args, "address", None)
+    if address and executor != "ray":
+        raise CSHeroError("--address is for Ray clusters; add --executor ray")
+    record_first = getattr(args, "record_first", DEFAULT_RECORD_FIRST)
+    if record_first is not None and record_first < -1:
+        raise CSHeroError(f"--record-first must be -1 (all), 0 (none) or a count, not "
+                          f"{record_first}")
+    return SweepOptions(record=not getattr(args, "no_rrd", False), rrd=getattr(args, "rrd", None),
+                        record_first=record_first, executor=executor, workers=workers,
+                        address=address, resume=getattr(args, "resume", False),
+                        quiet=getattr(args, "quiet", False))
