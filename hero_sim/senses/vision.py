@@ -36,9 +36,9 @@ from hero_sim.units import in_to_m
 #: Height of the ceiling camera's ray origins above the floor (m).
 CEILING_Z = 3.0
 #: Half-size of the room the coarse image covers (m), centred on the world origin.
-ROOM_HALF = 2.0
+ROOM_HALF = 3.0
 #: Pixel pitch of the coarse room image (m).
-ROOM_PIXEL = 0.02
+ROOM_PIXEL = 0.025
 #: Pixel pitch of the fine window around the object (m); 1.5 mm = 0.06 in.
 FINE_PIXEL = 0.0015
 #: Margin of the fine window around the coarse blob (m).

@@ -1,0 +1,570 @@
+"""The seven sensing procedures of Table 4, each a real motion of the wrist sonar.
+
+A procedure instance runs at a sensing position ``(d, theta)``: the sonar stands on the
+ray from the object centre at object-frame angle ``theta``, ``d`` inches beyond the
+silhouette's near face as overhead vision saw it, facing the object. Every ping is cast
+from where :meth:`Robot.pose_sonar` really put the site; features are computed from the
+pose the robot *commanded* (what it believes), so the arm's positioning jitter is a real
+measurement error. Nothing here reads catalog dimensions: the only inputs are the
+sighting (centre, axis, near faces) and the pings.
+
+How each procedure derives its features (heights above the floor, in inches):
+
+* ``H-Sweep-1`` / ``H-Sweep-5`` -> ``Width-Degree-1`` / ``-5``: the sonar, 1 in above the
+  floor with its beam horizontal, turns about its own origin in 1 deg (5 deg) steps, out
+  from the direction of the object centre to each side until ``GAP_DEG`` of pings in a
+  row hear no object. A ping "hears the object" when its echo is nearer than the range
+  gate (the far side of the silhouette plus 2 in). The feature is the angular extent of
+  the run of object pings, ``(last - first) + step``: the object's angular width plus
+  the beam's systematic widening (about 2 half-angles for a straight edge, see
+  :func:`sweep_widening_deg`).
+* ``V-Sweep-1`` / ``-5`` -> ``Height-Degree-1`` / ``-5``: from the same spot, the beam
+  tilts up from horizontal in 1 deg (5 deg) steps until ``GAP_DEG`` without the object;
+  the feature is the elevation extent of the object pings (range gate divided by the
+  cosine of the tilt).
+* ``S-Sweep-1`` -> ``Depth-Degree-1``: the sonar is raised to 18 in (above every catalog
+  object by more than the minimum range) at the 6 in position and tilts from straight
+  down toward the object in 1 deg steps, up to 10 deg below horizontal. A ping hears the
+  object when its echo is nearer than the floor would be along the steepest ray of the
+  beam (with 2 sigma of beam-edge jitter and 0.3 in to spare). The feature is the
+  angular extent of those pings: how deep the object reaches away from the sensor, as an
+  angle.
+* ``H-Scan-0.3`` -> ``Width``, ``Front-Hole?``: the sonar, beam horizontal toward the
+  object, steps sideways across the silhouette (plus 1.5 in each side) in 0.3 in steps,
+  in rows 1 in apart starting 1 in above the floor, until a row hears nothing. A row's
+  width is its object-ping extent ``(last - first) + 0.3`` minus the beam's footprint
+  ``2 r tan(half-angle)`` at the edge pings' range ``r``; ``Width`` is the widest row
+  (a tapered cup is widest at its rim). ``Front-Hole?``: some row has at least two
+  pings whose echo is more than ``HOLE_DEPTH_IN`` deeper than nearer echoes on *both*
+  sides in that row -- the beam went into an opening framed by walls.
+* ``D-Scan-0.3`` -> ``Height``, ``Depth``, ``Top-Hole?``: a survey pass with the beam
+  pointing down from 24 in, in 1 in steps along the line through the centre at
+  ``theta``, finds the top; the scan pass then steps along the same line in 0.3 in, 6 in
+  above that top. ``Height`` is the highest echo (sonar height minus range); ``Depth``
+  the extent of pings echoing from more than 0.3 in above the floor, less the beam
+  footprint as for ``Width``; ``Top-Hole?`` the dip test of ``Front-Hole?`` on the scan
+  pass (the rim frames an opening; the inside bottom is more than 1 in deeper).
+
+Costs are Table 4's durations; moving to the position is priced by
+:mod:`hero_sim.hands.motion`.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from cslearn.errors import UnknownNameError
+from cslearn.features import Feature, Kind, Value
+from hero_sim.senses import sonar
+from hero_sim.senses.sonar import BEAM, BeamModel, Ping
+from hero_sim.units import INCH, in_to_m
+
+#: Sensing distances (in) and orientations (deg, object frame) of section 3.1.
+DISTANCES: tuple[int, ...] = (6, 16, 24)
+ORIENTATIONS: tuple[int, ...] = (0, 90, 180, 270)
+#: The 12 sensing positions, (distance_in, theta_deg).
+POSITIONS: tuple[tuple[int, int], ...] = tuple((d, t) for t in ORIENTATIONS for d in DISTANCES)
+
+# Motion parameters of the procedures (inches, degrees).
+SWEEP_HEIGHT_IN = 1.0  # H- and V-sweeps: every catalog object stands at least 2 in tall
+S_SWEEP_HEIGHT_IN = 18.0  # above the tallest catalog object (12 in) by the 6 in standoff
+S_SWEEP_LAST_DEG = -10.0  # the S-sweep stops this far below horizontal
+GAP_DEG = 5.0  # a sweep side ends after this much of pings without the object
+MAX_SWEEP_DEG = 85.0  # and never turns further than this from its start
+GATE_MARGIN_IN = 2.0  # range gate beyond the far side of the silhouette
+SCAN_STEP_IN = 0.3
+SCAN_MARGIN_IN = 1.5  # H-Scan: beyond the silhouette's sides
+ROW_START_IN = 1.0
+ROW_STEP_IN = 1.0
+MAX_ROWS = 16
+SURVEY_HEIGHT_IN = 24.0
+SURVEY_STEP_IN = 1.0
+SCAN_STANDOFF_IN = 6.0  # D-Scan pass height above the surveyed top
+D_SCAN_MARGIN_IN = 2.0  # D-Scan: beyond the near and far faces
+FLOOR_GATE_IN = 0.3  # D-Scan: an echo this high above the floor is the object
+HOLE_DEPTH_IN = 1.0  # a dip this much deeper than both sides is an opening
+HOLE_MIN_PINGS = 2
+
+
+@dataclass(frozen=True)
+class Procedure:
+    """One row of Table 4.
+
+    Attributes:
+        name: ASCII name used in groups (``H-Sweep-1``); ``label`` is the paper's.
+        seconds: the procedure's duration (Table 4 "Speed"), its base cost.
+        error: expected error of its numeric features (deg or in).
+        features: the features it reveals (paper names without the degree sign).
+        min_in, max_in: the distances it can run at.
+    """
+
+    name: str
+    label: str
+    seconds: float
+    error: float
+    features: tuple[str, ...]
+    min_in: float
+    max_in: float
+
+    @property
+    def at_6_only(self) -> bool:
+        return self.max_in == self.min_in
+
+
+PROCEDURES: dict[str, Procedure] = {
+    p.name: p
+    for p in (
+        Procedure("H-Sweep-1", "H-Sweep-1°", 100.0, 3.0, ("Width-Degree-1",), 6, 127),
+        Procedure("H-Sweep-5", "H-Sweep-5°", 45.0, 5.0, ("Width-Degree-5",), 6, 127),
+        Procedure("V-Sweep-1", "V-Sweep-1°", 76.0, 3.0, ("Height-Degree-1",), 6, 127),
+        Procedure("V-Sweep-5", "V-Sweep-5°", 42.0, 5.0, ("Height-Degree-5",), 6, 127),
+        Procedure("S-Sweep-1", "S-Sweep-1°", 70.0, 3.0, ("Depth-Degree-1",), 6, 6),
+        Procedure("H-Scan-0.3", "H-Scan-0.3", 105.0, 0.5, ("Width", "Front-Hole?"), 6, 6),
+        Procedure("D-Scan-0.3", "D-Scan-0.3", 84.0, 0.5, ("Height", "Depth", "Top-Hole?"), 6, 6),
+    )
+}
+
+#: Value ranges used to normalise numeric differences (Feature.low/high).
+_RANGES: dict[str, tuple[float, float]] = {
+    "Width-Degree": (0.0, 120.0),
+    "Height-Degree": (0.0, 90.0),
+    "Depth-Degree": (0.0, 90.0),
+    "Width": (0.0, 14.0),
+    "Height": (0.0, 14.0),
+    "Depth": (0.0, 14.0),
+}
+
+
+def position_label(distance_in: float, theta_deg: float) -> str:
+    """``"16in,90deg"``: the position suffix of feature and group names."""
+    return f"{_num(distance_in)}in,{_num(theta_deg % 360)}deg"
+
+
+def _num(x: float) -> str:
+    return str(int(x)) if float(x).is_integer() else f"{x:g}"
+
+
+def feature_name(feature: str, distance_in: float, theta_deg: float) -> str:
+    """``Top-Hole?@6in,90deg``."""
+    return f"{feature}@{position_label(distance_in, theta_deg)}"
+
+
+def group_name(procedure: str, distance_in: float, theta_deg: float) -> str:
+    """``D-Scan-0.3@6in,90deg``: the procedure instance that reveals a feature."""
+    return f"{procedure}@{position_label(distance_in, theta_deg)}"
+
+
+def _procedures_at(distance_in: float) -> list[Procedure]:
+    return [p for p in PROCEDURES.values() if p.min_in <= distance_in <= p.max_in]
+
+
+def position_features(positions: Iterable[tuple[float, float]] = POSITIONS) -> list[Feature]:
+    """The position-dependent features (72 for the 12 standard positions).
+
+    Each feature's cost is its procedure's duration and its group the procedure instance
+    at that position, so one D-Scan reveals Height, Depth and Top-Hole? together.
+    """
+    out = []
+    for d, t in positions:
+        for proc in _procedures_at(d):
+            for f in proc.features:
+                base = f.rsplit("-", 1)[0] if "Degree" in f else f
+                if f.endswith("?"):
+                    kind, err, lo, hi = Kind.BOOLEAN, 0.0, 0.0, 1.0
+                else:
+                    kind, err = Kind.NUMERIC, proc.error
+                    lo, hi = _RANGES[base]
+                out.append(Feature(feature_name(f, d, t), kind, proc.seconds, group_name(proc.name, d, t),
+                                   err, lo, hi))
+    return out
+
+
+_NAME = re.compile(r"^(?P<f>[A-Za-z?\-0-9.]+)@(?P<d>[0-9.]+)in,(?P<t>[0-9.]+)deg$")
+
+
+def parse_feature(name: str) -> tuple[str, Procedure, float, float]:
+    """Split ``Width-Degree-1@24in,180deg`` into (feature, procedure, d, theta).
+
+    Raises:
+        UnknownNameError: not a position-dependent feature of Table 4.
+    """
+    m = _NAME.match(name)
+    valid = [f for p in PROCEDURES.values() for f in p.features]
+    if not m:
+        raise UnknownNameError("feature", name, [f + "@<d>in,<theta>deg" for f in valid])
+    feat, d, t = m["f"], float(m["d"]), float(m["t"])
+    for proc in PROCEDURES.values():
+        if feat in proc.features:
+            if not proc.min_in <= d <= proc.max_in:
+                raise UnknownNameError(f"distance for {proc.name} ({proc.min_in:g}-{proc.max_in:g} in)",
+                                       f"{d:g}in", [f"{proc.min_in:g}in"])
+            return feat, proc, d, t
+    raise UnknownNameError("feature", feat, valid)
+
+
+# ------------------------------------------------------------------------ running
+
+
+@dataclass
+class ProcedureResult:
+    """One procedure instance: its feature values and everything it cast.
+
+    Attributes:
+        procedure: the Table 4 procedure.
+        distance_in, theta_deg: the sensing position.
+        values: feature name (with position) -> value.
+        seconds: the cost of the procedure (its Table 4 duration).
+        pings: every ping in order (for sonar maps and recording).
+        commanded: (n, 3) commanded sonar origins (m), the robot's belief, per ping.
+    """
+
+    procedure: Procedure
+    distance_in: float
+    theta_deg: float
+    values: dict[str, Value]
+    seconds: float
+    pings: list[Ping] = field(default_factory=list, repr=False)
+    commanded: np.ndarray | None = field(default=None, repr=False)
+
+    @property
+    def group(self) -> str:
+        return group_name(self.procedure.name, self.distance_in, self.theta_deg)
+
+
+class _Sonar:
+    """Pings from poses the arm really reaches; remembers what was commanded."""
+
+    def __init__(self, world, rng, noise: bool, beam: BeamModel):
+        if noise and rng is None:
+            raise ValueError("sensing with noise needs rng, a numpy.random.Generator")
+        self.model, self.data = world.model, world.data
+        self.robot = getattr(world, "robot", None)
+        self.rng, self.noise, self.beam = rng, noise, beam
+        self.pings: list[Ping] = []
+        self.commanded: list[np.ndarray] = []
+
+    def ping(self, origin, direction, heading: float | None = None, side=None) -> Ping:
+        origin = np.asarray(origin, dtype=float)
+        target = origin
+        if self.noise and self.beam.position_jitter_in > 0:
+            target = origin + self.beam.position_jitter_in * INCH * self.rng.standard_normal(3)
+        if self.robot is not None:
+            pose = self.robot.pose_sonar(target, direction, heading)
+            o, d = pose.origin, pose.direction
+        else:  # a bare scene (tests): the sonar is wherever it is put
+            o, d = target, np.asarray(direction, dtype=float)
+        p = sonar.ping(self.model, self.data, o, d, self.rng, self.noise, beam=self.beam, side=side)
+        self.pings.append(p)
+        self.commanded.append(origin)
+        return p
+
+
+def _extent_runs(on: Sequence[bool], max_gap: int) -> tuple[int, int] | None:
+    """First and last index of the run of ``on`` nearest the start, bridging short gaps.
+
+    Scanning outward from index 0, the run ends once ``max_gap`` consecutive entries are
+    off after the last on entry. Used for each side of a sweep (index 0 = its start).
+    """
+    first = last = None
+    off = 0
+    for i, v in enumerate(on):
+        if v:
+            if first is None:
+                first = i
+            last, off = i, 0
+        elif first is not None:
+            off += 1
+            if off >= max_gap:
+                break
+    return None if first is None else (first, last)
+
+
+def _sweep(s: _Sonar, make_dir: Callable[[float], np.ndarray], origin, angles_pos, angles_neg,
+           is_object: Callable[[Ping, float], bool], step: float, heading=None) -> float:
+    """Run a sweep outward from its start on both sides; return its angular extent."""
+    gap = max(2, int(math.ceil(GAP_DEG / step)))
+    hits: list[float] = []
+    for angles in (angles_pos, angles_neg):
+        on, off = [], 0
+        for a in angles:
+            p = s.ping(origin, make_dir(a), heading)
+            v = is_object(p, a)
+            on.append(v)
+            if v:
+                hits.append(a)
+                off = 0
+            elif hits:
+                off += 1
+                if off >= gap:
+                    break
+    if not hits:
+        return 0.0
+    return float(max(hits) - min(hits) + step)
+
+
+def _geometry(sighting, distance_in: float, theta_deg: float):
+    """Sonar spot (x, y), unit vector from the object toward it, gate (m)."""
+    u = sighting.direction(theta_deg)
+    spot = sighting.world_point(theta_deg, in_to_m(distance_in))
+    far = sighting.near_face(theta_deg + 180.0)
+    gate = in_to_m(distance_in) + sighting.near_face(theta_deg) + far + in_to_m(GATE_MARGIN_IN)
+    return spot, u, gate
+
+
+def _steps(limit: float, step: float) -> np.ndarray:
+    return np.arange(0.0, limit + 1e-9, step)
+
+
+def _h_sweep(s: _Sonar, sighting, d: float, theta: float, step: float) -> float:
+    spot, u, gate = _geometry(sighting, d, theta)
+    origin = np.array([spot[0], spot[1], in_to_m(SWEEP_HEIGHT_IN)])
+    yaw0 = math.atan2(-u[1], -u[0])
+
+    def make_dir(a):
+        y = yaw0 + math.radians(a)
+        return np.array([math.cos(y), math.sin(y), 0.0])
+
+    angles = _steps(MAX_SWEEP_DEG, step)
+    return _sweep(s, make_dir, origin, angles, -angles[1:], lambda p, a: p.range is not None and p.range < gate,
+                  step)
+
+
+def _v_sweep(s: _Sonar, sighting, d: float, theta: float, step: float) -> float:
+    spot, u, gate = _geometry(sighting, d, theta)
+    origin = np.array([spot[0], spot[1], in_to_m(SWEEP_HEIGHT_IN)])
+
+    def make_dir(a):
+        e = math.radians(a)
+        return np.array([-u[0] * math.cos(e), -u[1] * math.cos(e), math.sin(e)])
+
+    def is_object(p, a):
+        return p.range is not None and p.range < gate / max(0.1, math.cos(math.radians(a)))
+
+    return _sweep(s, make_dir, origin, _steps(MAX_SWEEP_DEG, step), [], is_object, step)
+
+
+def _s_sweep(s: _Sonar, sighting, d: float, theta: float, step: float) -> float:
+    spot, u, gate = _geometry(sighting, d, theta)
+    h = in_to_m(S_SWEEP_HEIGHT_IN)
+    origin = np.array([spot[0], spot[1], h])
+    heading = math.atan2(-u[1], -u[0])
+    # The robot's worst case for the floor: the steepest ray of a beam 2 sigma wide.
+    edge = math.radians(s.beam.half_angle_deg + 2 * s.beam.edge_jitter_deg)
+    margin = in_to_m(0.3)
+
+    def make_dir(a):  # a: degrees from straight down toward the object
+        e = math.radians(a)
+        return np.array([-u[0] * math.sin(e), -u[1] * math.sin(e), -math.cos(e)])
+
+    def is_object(p, a):
+        if p.range is None:
+            return False
+        dip = math.pi / 2 - math.radians(a)  # depression of the axis below horizontal
+        floor = h / math.sin(min(math.pi / 2, dip + edge))
+        return p.range < floor - margin
+
+    angles = _steps(90.0 + S_SWEEP_LAST_DEG, step)
+    return _sweep(s, make_dir, origin, angles, [], is_object, step, heading)
+
+
+def _dips(ranges: Sequence[float | None]) -> int:
+    """Pings whose echo is deeper than nearer echoes on both sides by HOLE_DEPTH_IN."""
+    r = np.array([np.nan if x is None else x for x in ranges], dtype=float)
+    if len(r) < 3:
+        return 0
+    big = np.where(np.isnan(r), np.inf, r)
+    left = np.minimum.accumulate(big)
+    right = np.minimum.accumulate(big[::-1])[::-1]
+    depth = in_to_m(HOLE_DEPTH_IN)
+    nearer_both = np.maximum(np.r_[np.inf, left[:-1]], np.r_[right[1:], np.inf])
+    return int(np.sum(~np.isnan(r) & (r - nearer_both > depth)))
+
+
+def _edge_corrected_extent(pos: np.ndarray, ranges: np.ndarray, beam: BeamModel) -> float:
+    """Extent (m) of object pings less the beam footprint at the edge pings' range."""
+    k0, k1 = 0, len(pos) - 1
+    r_edge = 0.5 * (ranges[k0] + ranges[k1])
+    footprint = 2.0 * r_edge * math.tan(math.radians(beam.half_angle_deg))
+    return max(0.0, float(pos[k1] - pos[k0]) + in_to_m(SCAN_STEP_IN) - footprint)
+
+
+def _h_scan(s: _Sonar, sighting, d: float, theta: float) -> tuple[float, bool]:
+    spot, u, gate = _geometry(sighting, d, theta)
+    lateral = np.array([-u[1], u[0]])
+    half = max(sighting.near_face(theta + 90.0), sighting.near_face(theta - 90.0)) + in_to_m(SCAN_MARGIN_IN)
+    offsets = np.arange(-half, half + 1e-9, in_to_m(SCAN_STEP_IN))
+    direction = np.array([-u[0], -u[1], 0.0])
+    width, dips = 0.0, 0
+    for row in range(MAX_ROWS):
+        z = in_to_m(ROW_START_IN + row * ROW_STEP_IN)
+        ranges = []
+        for off in offsets:
+            o = np.array([spot[0] + off * lateral[0], spot[1] + off * lateral[1], z])
+            p = s.ping(o, direction)
+            ranges.append(p.range if p.range is not None and p.range < gate else None)
+        on = np.array([r is not None for r in ranges])
+        if not on.any():
+            break
+        idx = np.nonzero(on)[0]
+        rr = np.array([ranges[i] for i in idx])
+        width = max(width, _edge_corrected_extent(offsets[idx], rr, s.beam))
+        dips = max(dips, _dips(ranges[idx[0] : idx[-1] + 1]))
+    return width / INCH, dips >= HOLE_MIN_PINGS
+
+
+def _d_scan(s: _Sonar, sighting, d: float, theta: float) -> tuple[float, float, bool]:
+    u = sighting.direction(theta)
+    c = np.asarray(sighting.center)
+    heading = math.atan2(-u[1], -u[0])
+    down = np.array([0.0, 0.0, -1.0])
+    side = np.array([u[0], u[1], 0.0])  # ray pattern's first rays along the scan line
+    near, far = sighting.near_face(theta), sighting.near_face(theta + 180.0)
+
+    def line(lo, hi, step):
+        return np.arange(hi, lo - 1e-9, -step)  # from the sensor's side across the object
+
+    # Survey: find the top from high above (the rim of a cup hides its inside from there).
+    z_hi = in_to_m(SURVEY_HEIGHT_IN)
+    top = 0.0
+    for a in line(-(far + in_to_m(1.0)), near + in_to_m(1.0), in_to_m(SURVEY_STEP_IN)):
+        p = s.ping(np.array([c[0] + a * u[0], c[1] + a * u[1], z_hi]), down, heading, side)
+        if p.range is not None:
+            top = max(top, z_hi - p.range)
+    z = top + in_to_m(SCAN_STANDOFF_IN)
+    pos = line(-(far + in_to_m(D_SCAN_MARGIN_IN)), near + in_to_m(D_SCAN_MARGIN_IN), in_to_m(SCAN_STEP_IN))
+    ranges = []
+    for a in pos:
+        p = s.ping(np.array([c[0] + a * u[0], c[1] + a * u[1], z]), down, heading, side)
+        ranges.append(p.range)
+    heights = np.array([np.nan if r is None else z - r for r in ranges])
+    on = np.nan_to_num(heights, nan=-1.0) > in_to_m(FLOOR_GATE_IN)
+    if not on.any():
+        return 0.0, 0.0, False
+    idx = np.nonzero(on)[0]
+    rr = np.array([ranges[i] for i in idx])
+    depth = _edge_corrected_extent(-pos[idx], rr, s.beam) if len(idx) else 0.0
+    height = float(np.nanmax(heights[idx]))
+    hole = _dips(ranges[idx[0] : idx[-1] + 1]) >= HOLE_MIN_PINGS
+    return height / INCH, depth / INCH, hole
+
+
+def _park(s: _Sonar, sighting, d: float, theta: float) -> None:
+    """Leave the robot standing at the sensing position, sonar level (no ping)."""
+    if s.robot is None:
+        return
+    import mujoco
+
+    spot, u, _ = _geometry(sighting, d, theta)
+    s.robot.pose_sonar(np.array([spot[0], spot[1], in_to_m(SWEEP_HEIGHT_IN + 4.0)]), [-u[0], -u[1], 0.0])
+    mujoco.mj_kinematics(s.model, s.data)
+
+
+def run_procedure(world, procedure: str, distance_in: float, theta_deg: float, *, sighting=None,
+                  rng: np.random.Generator | None = None, noise: bool = True,
+                  beam: BeamModel = BEAM) -> ProcedureResult:
+    """Run one procedure instance on a world and return all its feature values.
+
+    Args:
+        world: a :class:`~hero_sim.world.scene.World` (or anything with ``model``, ``data``
+            and optionally ``robot``).
+        procedure: a Table 4 name (``"D-Scan-0.3"``; the paper's ``°`` labels work too).
+        distance_in, theta_deg: the sensing position.
+        sighting: the overhead sighting to work from (taken now when omitted).
+        rng: the generator for all noise; required when ``noise`` is on.
+        noise: False gives the ideal sonar and arm.
+
+    Raises:
+        UnknownNameError: an unknown procedure, or a distance outside its range.
+    """
+    from hero_sim.senses.vision import observe
+
+    proc = PROCEDURES.get(procedure) or next((p for p in PROCEDURES.values() if p.label == procedure), None)
+    if proc is None:
+        raise UnknownNameError("sensing procedure", procedure, PROCEDURES)
+    if not proc.min_in <= distance_in <= proc.max_in:
+        raise UnknownNameError(f"distance for {proc.name} (inches)", f"{distance_in:g}",
+                               [f"{proc.min_in:g}" if proc.at_6_only else f"{proc.min_in:g}-{proc.max_in:g}"])
+    if sighting is None:
+        sighting = observe(world, keep_images=False)
+    s = _Sonar(world, rng, noise, beam)
+    d, t = float(distance_in), float(theta_deg)
+    f = proc.features
+    if proc.name.startswith("H-Sweep"):
+        values = {f[0]: _h_sweep(s, sighting, d, t, 1.0 if proc.name.endswith("1") else 5.0)}
+    elif proc.name.startswith("V-Sweep"):
+        values = {f[0]: _v_sweep(s, sighting, d, t, 1.0 if proc.name.endswith("1") else 5.0)}
+    elif proc.name == "S-Sweep-1":
+        values = {f[0]: _s_sweep(s, sighting, d, t, 1.0)}
+    elif proc.name == "H-Scan-0.3":
+        w, hole = _h_scan(s, sighting, d, t)
+        values = {"Width": w, "Front-Hole?": hole}
+    else:
+        h, dp, hole = _d_scan(s, sighting, d, t)
+        values = {"Height": h, "Depth": dp, "Top-Hole?": hole}
+    _park(s, sighting, d, t)
+    named = {feature_name(k, d, t): (bool(v) if isinstance(v, (bool, np.bool_)) else round(float(v), 4))
+             for k, v in values.items()}
+    return ProcedureResult(proc, d, t, named, proc.seconds, s.pings, np.array(s.commanded))
+
+
+def run_feature(world, feature: str, **kwargs) -> ProcedureResult:
+    """Run the procedure instance that measures ``feature`` (e.g. ``Top-Hole?@6in,90deg``)."""
+    _, proc, d, t = parse_feature(feature)
+    return run_procedure(world, proc.name, d, t, **kwargs)
+
+
+@dataclass
+class Tour:
+    """Every feature at every position: Table 8's complete object data.
+
+    Attributes:
+        values: all feature values (72 for the standard positions).
+        results: the procedure instances in the order they ran.
+        sensing_seconds: the sum of the procedures' durations.
+        moving_seconds: the moving cost of the tour (:func:`hero_sim.hands.motion.tour_cost`).
+        wall_seconds: how long the simulation took.
+    """
+
+    values: dict[str, Value]
+    results: list[ProcedureResult]
+    sensing_seconds: float
+    moving_seconds: float
+    wall_seconds: float
+
+    @property
+    def seconds(self) -> float:
+        return self.sensing_seconds + self.moving_seconds
+
+
+def measure_all(world, *, sighting=None, rng: np.random.Generator | None = None, noise: bool = True,
+                positions: Sequence[tuple[float, float]] | None = None) -> Tour:
+    """Measure every feature at every position, visiting them in the calibration tour order.
+
+    Args:
+        world: the world with the object placed.
+        sighting: the overhead sighting (taken now when omitted).
+        rng, noise: as for :func:`run_procedure`.
+        positions: the positions to visit (default: all 12, in ``motion.TOUR`` order).
+    """
+    from hero_sim.hands import motion
+    from hero_sim.senses.vision import observe
+
+    t0 = time.perf_counter()
+    if sighting is None:
+        sighting = observe(world, keep_images=False)
+    order = list(motion.TOUR if positions is None else positions)
+    results, values = [], {}
+    for d, t in order:
+        for proc in _procedures_at(d):
+            r = run_procedure(world, proc.name, d, t, sighting=sighting, rng=rng, noise=noise)
+            results.append(r)
+            values.update(r.values)
+    moving = motion.tour_cost(sighting, order).seconds
+    sensing = sum(r.seconds for r in results)
+    return Tour(values, results, sensing, moving, time.perf_counter() - t0)

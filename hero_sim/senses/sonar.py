@@ -1,0 +1,239 @@
+"""The wrist sonar: one beam model for every sensing procedure.
+
+A ping casts a cone of rays from the sonar site along its beam axis with ONE
+``mj_multiRay`` call, against geom groups 0 and 1 only (floor, room and the objects'
+visual meshes -- never the robot, docs/design.md). The echo is the nearest return inside
+the beam, as with a Polaroid 6500 ranging module, where the first echo above threshold
+stops the clock:
+
+* a ray *returns* when it hits a surface whose incidence angle (between the ray and the
+  surface normal) is within ``incidence_cutoff_deg``; a surface hit more obliquely
+  reflects the sound away (specular) and returns nothing -- but still blocks the ray;
+* echoes nearer than ``min_range_in`` (transducer ringing) or farther than
+  ``max_range_in`` are not heard;
+* with noise on, each ping draws a beam-edge jitter (the cone's half-angle varies from
+  ping to ping, as the echo threshold meets the beam's skirt at a different angle), a
+  range error (a fraction of the range plus a constant), an arm positioning jitter of
+  the origin (used by the procedures), and a dropout (no echo at all).
+
+Every parameter lives in :class:`BeamModel`; :data:`BEAM` is the one instance used.
+Every random draw comes from the ``numpy.random.Generator`` passed in.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hero_sim.units import INCH
+
+#: What the sonar sees: static world (0) and object visual meshes (1); never the robot.
+SONAR_GROUPS = np.array([1, 1, 0, 0, 0, 0], dtype=np.uint8)
+
+
+@dataclass(frozen=True)
+class BeamModel:
+    """Every parameter of the sonar, in one place.
+
+    Attributes:
+        half_angle_deg: half-angle of the cone of rays. The Polaroid 6500 beam is about
+            12 deg wide at -3 dB, so 6 deg.
+        ring_fractions: radii of the rings of rays, as fractions of the half-angle (an
+            axis ray is always cast too).
+        ring_rays: rays per ring; multiples of 4 so that every ring has rays exactly in
+            the beam's horizontal and vertical planes, where the sweeps find edges.
+        incidence_cutoff_deg: a ray returns only when it meets a surface within this angle
+            of the surface normal. Webots' sonar uses 22.5 deg for smooth surfaces; the
+            paper's cardboard, foam and can surfaces echo far more obliquely (figure 12
+            reads a tennis can at 30 deg of elevation from 13 in, i.e. from its side wall
+            at 30 deg incidence, and curved sides of cans are measured to their full
+            width), so we use 70 deg: still well below the 78 deg or more at which a
+            horizontal beam grazes the floor, so the floor never echoes in sweeps and
+            side scans.
+        min_range_in: nearest echo heard. The 6500's default blanking hides echoes
+            nearer than about 6 in; scans at a 6 in standoff would then lose their own
+            face echoes to noise, so the wrist unit runs with the blanking shortened (the
+            module's BINH input) to 3 in.
+        max_range_in: farthest echo heard: 35 ft.
+        range_noise_frac: sigma of the range error as a fraction of the range (the 6500
+            is quoted at +-1 % of reading; 0.5 % sigma).
+        range_noise_in: constant part of the range error sigma (in).
+        edge_jitter_deg: sigma of the per-ping jitter of the beam's half-angle.
+        position_jitter_in: sigma of the arm's per-ping positioning error of the sonar
+            origin, lateral to the beam (scans step the sonar in 0.3 in).
+        dropout: probability that a ping hears no echo at all.
+    """
+
+    half_angle_deg: float = 6.0
+    ring_fractions: tuple[float, ...] = (1 / 3, 2 / 3, 1.0)
+    ring_rays: tuple[int, ...] = (8, 16, 24)
+    incidence_cutoff_deg: float = 70.0
+    min_range_in: float = 3.0
+    max_range_in: float = 420.0
+    range_noise_frac: float = 0.005
+    range_noise_in: float = 0.04
+    edge_jitter_deg: float = 1.1
+    position_jitter_in: float = 0.1
+    dropout: float = 0.005
+
+    @property
+    def n_rays(self) -> int:
+        return 1 + sum(self.ring_rays)
+
+    def cone(self, half_angle_deg: float | None = None) -> np.ndarray:
+        """Ray directions in the beam frame (z = axis, x = beam's "side"); shape (n, 3)."""
+        a = math.radians(self.half_angle_deg if half_angle_deg is None else half_angle_deg)
+        dirs = [np.array([0.0, 0.0, 1.0])]
+        for frac, n in zip(self.ring_fractions, self.ring_rays):
+            t = frac * a
+            phi = 2 * np.pi * np.arange(n) / n
+            dirs.append(np.c_[np.sin(t) * np.cos(phi), np.sin(t) * np.sin(phi), np.full(n, np.cos(t))])
+        return np.vstack(dirs)
+
+
+#: The one beam model used by every procedure.
+BEAM = BeamModel()
+
+
+@dataclass(frozen=True)
+class Ping:
+    """One ping: the echo and, for recording, every ray of the cone.
+
+    Attributes:
+        origin, direction: where the sonar was and where its axis pointed (world, m).
+        range: the echo range (m), or None when nothing was heard.
+        ray_dirs: (n, 3) world directions of the cone's rays this ping.
+        ray_dist: (n,) hit distance of each ray (m), -1 for a miss.
+        ray_echo: (n,) whether each ray returned an echo (incidence and range gates).
+        geom: geom id of the echoing surface (-1 when no echo).
+    """
+
+    origin: np.ndarray
+    direction: np.ndarray
+    range: float | None
+    ray_dirs: np.ndarray = field(repr=False)
+    ray_dist: np.ndarray = field(repr=False)
+    ray_echo: np.ndarray = field(repr=False)
+    geom: int = -1
+
+    @property
+    def range_in(self) -> float | None:
+        """The echo range in inches (None when nothing was heard)."""
+        return None if self.range is None else self.range / INCH
+
+    @property
+    def echo_point(self) -> np.ndarray | None:
+        """Where the echo came from, along the beam axis (m), for sonar maps."""
+        if self.range is None:
+            return None
+        return self.origin + self.range * self.direction
+
+
+def beam_frame(direction, side=None) -> np.ndarray:
+    """Rotation (3x3, columns x, y, z) with z along ``direction``.
+
+    The beam's x axis is ``side`` made perpendicular to the axis; by default the horizontal
+    direction perpendicular to the axis (world x for a vertical beam), so the rings'
+    first rays lie in the sweep planes.
+    """
+    # Plain float arithmetic: this runs once per ping and numpy's per-call overhead
+    # would dominate a 3-vector.
+    zx, zy, zz = float(direction[0]), float(direction[1]), float(direction[2])
+    n = math.sqrt(zx * zx + zy * zy + zz * zz)
+    zx, zy, zz = zx / n, zy / n, zz / n
+    if side is None:
+        sx, sy, sz = -zy, zx, 0.0  # up x z
+        if sx * sx + sy * sy < 1e-18:
+            sx, sy, sz = 1.0, 0.0, 0.0
+    else:
+        sx, sy, sz = float(side[0]), float(side[1]), float(side[2])
+    dot = sx * zx + sy * zy + sz * zz
+    sx, sy, sz = sx - dot * zx, sy - dot * zy, sz - dot * zz
+    n = math.sqrt(sx * sx + sy * sy + sz * sz)
+    sx, sy, sz = sx / n, sy / n, sz / n
+    yx, yy, yz = zy * sz - zz * sy, zz * sx - zx * sz, zx * sy - zy * sx
+    return np.array([[sx, yx, zx], [sy, yy, zy], [sz, yz, zz]])
+
+
+class _Cache:
+    """Per-beam constants and the output arrays every ping reuses (mj_multiRay writes)."""
+
+    def __init__(self, beam: BeamModel):
+        fr = [0.0]
+        cphi = [1.0]
+        sphi = [0.0]
+        for frac, k in zip(beam.ring_fractions, beam.ring_rays):
+            phi = 2 * np.pi * np.arange(k) / k
+            fr += [frac] * k
+            cphi += list(np.cos(phi))
+            sphi += list(np.sin(phi))
+        self.frac = np.array(fr)
+        self.cphi = np.array(cphi)
+        self.sphi = np.array(sphi)
+        self.nominal = beam.cone()
+        n = beam.n_rays
+        self.geomid = np.empty(n, dtype=np.int32)
+        self.dist = np.empty(n)
+        self.normal = np.empty(3 * n)
+        self.cos_cut = math.cos(math.radians(beam.incidence_cutoff_deg))
+
+    def cone(self, half_deg: float) -> np.ndarray:
+        t = self.frac * math.radians(half_deg)
+        st = np.sin(t)
+        return np.column_stack([st * self.cphi, st * self.sphi, np.cos(t)])
+
+
+_CACHES: dict[BeamModel, _Cache] = {}
+
+
+def ping(model, data, origin, direction, rng: np.random.Generator | None = None, noise: bool = True,
+         *, beam: BeamModel = BEAM, side=None) -> Ping:
+    """Cast one ping (one ``mj_multiRay``) and return its echo.
+
+    Args:
+        model, data: the compiled scene, with kinematics up to date.
+        origin: (3,) sonar position, world frame (m).
+        direction: (3,) beam axis (normalised here).
+        rng: the generator for every noise draw; required when ``noise`` is on.
+        noise: off gives the ideal beam: nominal half-angle, exact ranges, no dropout.
+        beam: the beam model (default :data:`BEAM`).
+        side: optional vector fixing the roll of the ray pattern (see :func:`beam_frame`).
+
+    Returns:
+        The :class:`Ping`.
+    """
+    import mujoco
+
+    if noise and rng is None:
+        raise ValueError("ping(noise=True) needs rng, a numpy.random.Generator")
+    cache = _CACHES.get(beam) or _CACHES.setdefault(beam, _Cache(beam))
+    origin = np.asarray(origin, dtype=float)
+    frame = beam_frame(direction, side)
+    if noise:
+        half = max(0.5, beam.half_angle_deg + beam.edge_jitter_deg * float(rng.standard_normal()))
+        local = cache.cone(half)
+    else:
+        local = cache.nominal
+    dirs = local @ frame.T
+    n = dirs.shape[0]
+    max_m = beam.max_range_in * INCH
+    mujoco.mj_multiRay(model, data, origin, dirs.ravel(), SONAR_GROUPS, 1, -1, cache.geomid, cache.dist,
+                       cache.normal, n, max_m)
+    dist = cache.dist.copy()
+    # Incidence: the angle between the ray and the surface normal, whichever way the
+    # mesh's face winding makes the normal point. A ray that meets a surface too
+    # obliquely returns nothing but is still blocked by it.
+    cos_inc = np.abs((dirs * cache.normal.reshape(n, 3)).sum(1))
+    echo = (dist >= beam.min_range_in * INCH) & (dist <= max_m) & (cos_inc >= cache.cos_cut)
+    rng_m: float | None = None
+    geom = -1
+    if echo.any() and not (noise and rng.random() < beam.dropout):
+        k = int(np.argmin(np.where(echo, dist, np.inf)))
+        rng_m = float(dist[k])
+        geom = int(cache.geomid[k])
+        if noise:
+            sigma = beam.range_noise_frac * rng_m + beam.range_noise_in * INCH
+            rng_m = max(0.0, rng_m + sigma * float(rng.standard_normal()))
+    return Ping(origin, frame[:, 2].copy(), rng_m, dirs, dist, echo, geom)
