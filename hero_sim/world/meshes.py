@@ -38,6 +38,10 @@ SECTIONS = 48
 #: Boxes in a cup's wall ring (MuJoCo's mug uses a ring of boxes too).
 RING_BOXES = 16
 FORMAT_VERSION = 1
+#: Metres by which the hub vertex of a revolved cap sits off the axis (see _revolve).
+AXIS_HUB_OFFSET = (2.3e-4, 1.7e-4)
+#: Inches by which a hull piece next to a body cylinder stays inside the body's radius.
+HULL_INSET = 0.02
 
 
 @dataclass(frozen=True)
@@ -141,7 +145,17 @@ def _revolve(profile_in: list[tuple[float, float]], sections: int = SECTIONS):
 
     prof = np.asarray(profile_in, dtype=float) * INCH
     mesh = trimesh.creation.revolve(prof, sections=sections)
-    return np.asarray(mesh.vertices, float), np.asarray(mesh.faces, np.int64)
+    verts = np.array(mesh.vertices, float)
+    # The caps are fans around a vertex on the axis, and a ray exactly through a shared
+    # vertex misses every triangle of the fan (MuJoCo's barycentric test rounds both ways).
+    # Rays down an object's centre line are common, so move the hub off the axis a little.
+    on_axis = np.hypot(verts[:, 0], verts[:, 1]) < 1e-9
+    verts[on_axis, :2] += AXIS_HUB_OFFSET
+    return verts, np.asarray(mesh.faces, np.int64)
+
+
+def _axisymmetric(shape: str) -> bool:
+    return shape in ("cup", "can", "bottle")
 
 
 def _ring(profile_in, sections: int) -> tuple[tuple[float, float, float], ...]:
@@ -211,7 +225,35 @@ def _cup(spec: ObjectSpec):
     # Base: a disc just inside the ring's bottom, so lying cups rest on a ring board.
     r_base = r1 - t / math.cos(alpha)
     pieces.append(CollisionPiece("cylinder", (r_base, b / 2), (0.0, 0.0, b / 2)))
-    return verts, faces, pieces, {"taper_deg": math.degrees(alpha), "rest_face": RING_BOXES * 3 // 4}
+    # A lying cup rests on a facet of the hull of its pieces. The boards are wider than
+    # the wall's chord near the base, so that facet is not quite one board's face: take
+    # the hull facet nearest the outward normal of the board on the own -y side.
+    phi = -math.pi / 2
+    board = np.array([math.cos(alpha) * math.cos(phi), math.cos(alpha) * math.sin(phi),
+                      -math.sin(alpha)])
+    normal = _nearest_hull_normal(pieces, board)
+    return verts, faces, pieces, {"taper_deg": math.degrees(alpha),
+                                  "lying_down_normal": [round(v, 9) for v in normal]}
+
+
+def _corners(piece: CollisionPiece) -> np.ndarray:
+    """The 8 corners of a box piece in the own frame."""
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+    w, x, y, z = piece.quat
+    rot = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                    [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                    [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    return (signs * np.asarray(piece.size)) @ rot.T + np.asarray(piece.pos)
+
+
+def _nearest_hull_normal(pieces, direction: np.ndarray) -> np.ndarray:
+    """Outward normal of the hull facet of the box pieces nearest ``direction``."""
+    import trimesh
+
+    pts = np.vstack([_corners(p) for p in pieces if p.kind == "box"])
+    hull = trimesh.convex.convex_hull(pts)
+    normals = np.asarray(hull.face_normals)
+    return normals[int(np.argmax(normals @ direction))]
 
 
 def _soda_can(spec: ObjectSpec):
@@ -220,8 +262,10 @@ def _soda_can(spec: ObjectSpec):
     profile = [(0.0, 0.40), (1.0, 0.0), (r, 0.30), (r, h - neck), (lid, h - 0.05), (lid, h),
                (lid - 0.06, h - 0.12), (0.0, h - 0.12)]
     verts, faces = _revolve(profile)
+    # The neck's hull stays a hair inside the body's radius, so a lying can rests on its
+    # smooth body cylinder alone; touching both, it rocks between cylinder and facets.
     pieces = [_cylinder(r, 0.0, h - neck),
-              CollisionPiece("mesh", vertices=_ring([(r, h - neck), (lid, h)], 24))]
+              CollisionPiece("mesh", vertices=_ring([(r - HULL_INSET, h - neck), (lid, h)], 24))]
     return verts, faces, pieces, {}
 
 
@@ -251,7 +295,8 @@ def bottle_profile(spec: ObjectSpec) -> tuple[list[tuple[float, float]], float, 
 def _bottle(spec: ObjectSpec):
     profile, body_top, neck_z, cap_r = bottle_profile(spec)
     verts, faces = _revolve(profile)
-    shoulder = [p for p in profile if body_top <= p[1] <= neck_z]
+    shoulder = [(min(r_, spec.diameter / 2 - HULL_INSET), z) for r_, z in profile
+                if body_top <= z <= neck_z]  # inset: see _soda_can
     pieces = [_cylinder(spec.diameter / 2, 0.0, body_top),
               CollisionPiece("mesh", vertices=_ring(shoulder, 24)),
               _cylinder(cap_r, neck_z, spec.height)]
@@ -342,6 +387,12 @@ def generate(spec: ObjectSpec) -> Geometry:
     verts = np.round(verts, 7)  # 0.1 um: stable text, far below any sensing scale
     shell_mass = spec.mass - spec.contents_mass
     com, inertia = shell_inertia(verts, faces, shell_mass)
+    if _axisymmetric(spec.shape):
+        # On the axis exactly (not where the nudged hub vertices put it): a lying can whose
+        # centre of mass sits a fraction of a millimetre off its axis rolls to bring it down.
+        com[:2] = 0.0
+        inertia[3:] = 0.0
+        inertia[:2] = inertia[:2].mean()
     parts = [(shell_mass, com, inertia)]
     if spec.contents_mass > 0:  # three tennis balls stacked on the axis (thin shells)
         n, h = 3, spec.height * INCH

@@ -31,7 +31,7 @@ import mujoco
 import numpy as np
 
 from hero_sim.world.catalog import ObjectSpec
-from hero_sim.world.meshes import RING_BOXES, CollisionPiece, Geometry, load_geometry
+from hero_sim.world.meshes import CollisionPiece, Geometry, load_geometry
 
 BODY = "object"
 JOINT = "object_free"
@@ -135,13 +135,8 @@ def placement_rotation(obj: ObjectSpec) -> np.ndarray:
         frame = _rest_frame(x, z)
     elif obj.shape == "open-box":
         frame = _rest_frame(-y, x)
-    elif obj.shape == "cup":
-        geom = geometry(obj)
-        alpha = math.radians(geom.info.get("taper_deg", 0.0))
-        phi = 2 * math.pi * geom.info["rest_face"] / RING_BOXES
-        board_normal = (math.cos(alpha) * math.cos(phi), math.cos(alpha) * math.sin(phi),
-                        -math.sin(alpha))
-        frame = _rest_frame(board_normal, z)
+    elif obj.shape == "cup":  # on the hull facet found by the generator
+        frame = _rest_frame(geometry(obj).info["lying_down_normal"], z)
     else:
         frame = _rest_frame(-y, z)
     return _rz(obj.facing) @ frame
