@@ -73,12 +73,22 @@ def _wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
-def base_pose_for(sighting, distance_in: float, theta_deg: float) -> tuple[float, float, float]:
-    """The base pose that puts the sonar at sensing position ``(d, theta)``, facing the object."""
+def stand_pose(sighting, beyond_face_m: float, theta_deg: float) -> tuple[float, float, float]:
+    """The base pose with the sonar ``beyond_face_m`` beyond the near face along theta.
+
+    ``sighting`` is anything with ``center``, ``direction(theta)`` and
+    ``near_face(theta)`` (a :class:`~hero_sim.senses.vision.Sighting`). The base faces the
+    object, its centre :data:`SONAR_STANDOFF_M` behind the sonar.
+    """
     u = sighting.direction(theta_deg)
-    r = sighting.near_face(theta_deg) + in_to_m(distance_in) + SONAR_STANDOFF_M
+    r = sighting.near_face(theta_deg) + beyond_face_m + SONAR_STANDOFF_M
     c = np.asarray(sighting.center)
     return (float(c[0] + r * u[0]), float(c[1] + r * u[1]), math.atan2(-u[1], -u[0]))
+
+
+def base_pose_for(sighting, distance_in: float, theta_deg: float) -> tuple[float, float, float]:
+    """The base pose that puts the sonar at sensing position ``(d, theta)``, facing the object."""
+    return stand_pose(sighting, in_to_m(distance_in), theta_deg)
 
 
 def obstacle_of(sighting) -> tuple[float, float, float]:

@@ -185,6 +185,7 @@ def position_features(positions: Iterable[tuple[float, float]] = POSITIONS) -> l
     return out
 
 
+_GROUP = re.compile(r"^(?P<p>[A-Za-z\-0-9.°]+)@(?P<d>[0-9.]+)in,(?P<t>[0-9.]+)deg$")
 _NAME = re.compile(r"^(?P<f>[A-Za-z?\-0-9.]+)@(?P<d>[0-9.]+)in,(?P<t>[0-9.]+)deg$")
 
 
@@ -265,38 +266,16 @@ class _Sonar:
         return p
 
 
-def _extent_runs(on: Sequence[bool], max_gap: int) -> tuple[int, int] | None:
-    """First and last index of the run of ``on`` nearest the start, bridging short gaps.
-
-    Scanning outward from index 0, the run ends once ``max_gap`` consecutive entries are
-    off after the last on entry. Used for each side of a sweep (index 0 = its start).
-    """
-    first = last = None
-    off = 0
-    for i, v in enumerate(on):
-        if v:
-            if first is None:
-                first = i
-            last, off = i, 0
-        elif first is not None:
-            off += 1
-            if off >= max_gap:
-                break
-    return None if first is None else (first, last)
-
-
 def _sweep(s: _Sonar, make_dir: Callable[[float], np.ndarray], origin, angles_pos, angles_neg,
            is_object: Callable[[Ping, float], bool], step: float, heading=None) -> float:
     """Run a sweep outward from its start on both sides; return its angular extent."""
     gap = max(2, int(math.ceil(GAP_DEG / step)))
     hits: list[float] = []
     for angles in (angles_pos, angles_neg):
-        on, off = [], 0
+        off = 0
         for a in angles:
             p = s.ping(origin, make_dir(a), heading)
-            v = is_object(p, a)
-            on.append(v)
-            if v:
+            if is_object(p, a):
                 hits.append(a)
                 off = 0
             elif hits:
@@ -465,16 +444,22 @@ def _park(s: _Sonar, sighting, d: float, theta: float) -> None:
     mujoco.mj_kinematics(s.model, s.data)
 
 
-def run_procedure(world, procedure: str, distance_in: float, theta_deg: float, *, sighting=None,
-                  rng: np.random.Generator | None = None, noise: bool = True,
-                  beam: BeamModel = BEAM) -> ProcedureResult:
+def run_procedure(world, procedure: str, *where, sighting=None, rng: np.random.Generator | None = None,
+                  noise: bool = True, beam: BeamModel = BEAM) -> ProcedureResult:
     """Run one procedure instance on a world and return all its feature values.
+
+    Two call forms::
+
+        run_procedure(world, "D-Scan-0.3", 6, 90, sighting=s, rng=rng)
+        run_procedure(world, "D-Scan-0.3@6in,90deg", s, rng=rng)   # a feature group
 
     Args:
         world: a :class:`~hero_sim.world.scene.World` (or anything with ``model``, ``data``
             and optionally ``robot``).
-        procedure: a Table 4 name (``"D-Scan-0.3"``; the paper's ``°`` labels work too).
-        distance_in, theta_deg: the sensing position.
+        procedure: a Table 4 name (``"D-Scan-0.3"``; the paper's ``°`` labels work too),
+            or a group name with its position.
+        where: ``distance_in, theta_deg`` (optionally followed by the sighting), or, with
+            a group name, just the optional sighting.
         sighting: the overhead sighting to work from (taken now when omitted).
         rng: the generator for all noise; required when ``noise`` is on.
         noise: False gives the ideal sonar and arm.
@@ -484,6 +469,18 @@ def run_procedure(world, procedure: str, distance_in: float, theta_deg: float, *
     """
     from hero_sim.senses.vision import observe
 
+    if "@" in procedure:
+        m = _GROUP.match(procedure)
+        if not m:
+            raise UnknownNameError("procedure instance", procedure, [p + "@<d>in,<theta>deg" for p in PROCEDURES])
+        procedure, distance_in, theta_deg = m["p"], float(m["d"]), float(m["t"])
+        rest = where
+    else:
+        if len(where) < 2:
+            raise TypeError("run_procedure(world, procedure, distance_in, theta_deg, ...)")
+        distance_in, theta_deg, rest = float(where[0]), float(where[1]), where[2:]
+    if rest:
+        sighting = rest[0]
     proc = PROCEDURES.get(procedure) or next((p for p in PROCEDURES.values() if p.label == procedure), None)
     if proc is None:
         raise UnknownNameError("sensing procedure", procedure, PROCEDURES)

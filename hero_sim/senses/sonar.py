@@ -104,24 +104,29 @@ class Ping:
     Attributes:
         origin, direction: where the sonar was and where its axis pointed (world, m).
         range: the echo range (m), or None when nothing was heard.
-        ray_dirs: (n, 3) world directions of the cone's rays this ping.
-        ray_dist: (n,) hit distance of each ray (m), -1 for a miss.
-        ray_echo: (n,) whether each ray returned an echo (incidence and range gates).
+        directions: (n, 3) world directions of the cone's rays this ping.
+        distances: (n,) hit distance of each ray (m), -1 for a miss.
+        echoes: (n,) whether each ray returned an echo (incidence and range gates).
         geom: geom id of the echoing surface (-1 when no echo).
     """
 
     origin: np.ndarray
     direction: np.ndarray
     range: float | None
-    ray_dirs: np.ndarray = field(repr=False)
-    ray_dist: np.ndarray = field(repr=False)
-    ray_echo: np.ndarray = field(repr=False)
+    directions: np.ndarray = field(repr=False)
+    distances: np.ndarray = field(repr=False)
+    echoes: np.ndarray = field(repr=False)
     geom: int = -1
 
     @property
     def range_in(self) -> float | None:
         """The echo range in inches (None when nothing was heard)."""
         return None if self.range is None else self.range / INCH
+
+    @property
+    def hits(self) -> np.ndarray:
+        """(n,) whether each ray hit anything (echo or not)."""
+        return self.distances >= 0
 
     @property
     def echo_point(self) -> np.ndarray | None:

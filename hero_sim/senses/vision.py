@@ -256,7 +256,7 @@ def observe(world, *, keep_images: bool = True) -> Sighting:
     support = (rel @ dirs.T).max(0) + FINE_PIXEL / 2
     return Sighting(
         center=(float(center[0]), float(center[1])),
-        axis_deg=math.degrees(a0) % 360.0,
+        axis_deg=_wrap_deg(math.degrees(a0)),
         robot_pose=_robot_pose(model, data),
         support_deg=support_deg,
         support_m=support,
@@ -264,6 +264,11 @@ def observe(world, *, keep_images: bool = True) -> Sighting:
         room=room if keep_images else None,
         window=window if keep_images else None,
     )
+
+
+def _wrap_deg(a: float) -> float:
+    a = a % 360.0
+    return 0.0 if a >= 360.0 - 1e-9 else a
 
 
 def _major_axis(rel: np.ndarray, w: np.ndarray) -> np.ndarray:
