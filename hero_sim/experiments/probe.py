@@ -1,0 +1,323 @@
+"""The MuJoCo probe: one object in front of a cslearn learner, sensed and grasped in physics.
+
+:class:`RobotProbe` implements :class:`cslearn.probe.Probe` for CS-HERO (Table 6):
+
+* its features are the 72 position-dependent features of Table 4 at the 12 sensing
+  positions; a feature's cost *now* is its procedure's duration plus the moving cost
+  from where the robot stands to the procedure's sensing position (0 once its procedure
+  ran on this object: one D-Scan reveals Height, Depth and Top-Hole? together);
+* measuring drives the robot there (the move is charged and recorded) and runs the
+  sonar procedure in the MuJoCo scene;
+* attempting a class moves to its approach position and executes the grasp in physics
+  through the :class:`~hero_sim.hands.referee.Referee`; the saved class is canonical
+  (:mod:`hero_sim.experiments.grasp_labels`).
+
+Memoisation keeps only records of simulations that really ran
+(:class:`ObjectKnowledge`): what vision saw of an object as placed, the noise-free values
+of every procedure instance run on it, and every grasp outcome. Table 8's simulation
+("complete object data were first collected", section 3.2) is exactly this memo filled
+up front; with sensing noise on, every measurement ray-casts afresh.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from cslearn.features import Feature
+from cslearn.probe import Attempt, Measurement
+from hero_sim.units import in_to_m
+
+from . import events as ev
+from .grasp_labels import (
+    APPROACHES, GRASP_DISTANCE_IN, GRASP_PROCEDURES, GRASP_SECONDS, NO_GRAB, canonical_label,
+    grasp_labels, parse_grasp_label,
+)
+
+Pose = tuple[float, float, float]  # base x, y (m), yaw (rad), world frame
+
+
+@dataclass
+class GraspRecord:
+    """One grasp simulation's outcome, as memoised."""
+
+    success: bool
+    cause: str
+
+
+@dataclass
+class ObjectKnowledge:
+    """Records of real simulations of one object as placed (picklable, small).
+
+    Attributes:
+        slug: the object.
+        center, axis_deg, support_deg, support_m: what overhead vision saw.
+        sensed: noise-free values of every procedure instance run so far, by group.
+        grasps: every grasp outcome, by (procedure, approach orientation).
+    """
+
+    slug: str
+    center: tuple[float, float]
+    axis_deg: float
+    support_deg: np.ndarray
+    support_m: np.ndarray
+    sensed: dict[str, dict] = field(default_factory=dict)
+    grasps: dict[tuple[str, int], GraspRecord] = field(default_factory=dict)
+
+    def direction(self, theta_deg: float) -> np.ndarray:
+        a = math.radians(self.axis_deg + theta_deg)
+        return np.array([math.cos(a), math.sin(a)])
+
+    def near_face(self, theta_deg: float) -> float:
+        return float(np.interp(float(theta_deg) % 360.0, self.support_deg, self.support_m,
+                               period=360.0))
+
+    def no_grab_correct(self) -> bool | None:
+        """True when no grasp works; None until every grasp has been simulated."""
+        if any(g.success for g in self.grasps.values()):
+            return False
+        if len(self.grasps) < len(GRASP_PROCEDURES) * len(APPROACHES):
+            return None
+        return True
+
+
+def parse_position(name: str) -> tuple[float, float]:
+    """(distance in, orientation deg) of a position-dependent name ``X@<d>in,<t>deg``."""
+    where = name.rsplit("@", 1)[1]
+    d, t = where.split(",")
+    return float(d.removesuffix("in")), float(t.removesuffix("deg"))
+
+
+class RobotEnvironment:
+    """What the objects of one run share: worlds, the feature set, motion, the referee.
+
+    Args:
+        objects: name -> ObjectSpec of every object the run may meet.
+        noise: sonar noise on.
+        grasp_costs: ``"table5"`` or ``"ignore"``.
+        placement_yaw: the objects' yaw on the floor (deg).
+        knowledge: memo to start from (e.g. filled up front, or shipped to a worker).
+        observer: receives :mod:`events` (None: nobody listens).
+    """
+
+    def __init__(self, objects, noise: bool, grasp_costs: str, placement_yaw: float = 0.0,
+                 knowledge: dict[str, ObjectKnowledge] | None = None,
+                 observer: ev.Observer | None = None):
+        from hero_sim.senses import procedures
+
+        self.objects = dict(objects)
+        self.noise = noise
+        self.grasp_costs = grasp_costs
+        self.placement_yaw = placement_yaw
+        self.knowledge: dict[str, ObjectKnowledge] = dict(knowledge or {})
+        self.observer = observer
+        self.features: list[Feature] = list(procedures.position_features())
+        self.labels = grasp_labels()
+        self._worlds: dict[str, object] = {}
+        self._sightings: dict[str, object] = {}
+        self._referee = None
+        self.clock = 0.0  # the run's simulated time (s): every charged second advances it
+        self.timing = {"physics": 0.0, "raycast": 0.0}
+
+    # ------------------------------------------------------------------ worlds and memos
+    def world(self, slug: str):
+        """The compiled world with ``slug`` placed at rest (cached per object)."""
+        w = self._worlds.get(slug)
+        if w is None:
+            from hero_sim.world.scene import World
+
+            w = World(self.objects[slug])
+            self._worlds[slug] = w
+        w.place_object(0.0, 0.0, self.placement_yaw)
+        return w
+
+    def sighting(self, slug: str):
+        s = self._sightings.get(slug)
+        if s is None:
+            from hero_sim.senses import vision
+
+            s = vision.observe(self.world(slug))
+            self._sightings[slug] = s
+        return s
+
+    def known(self, slug: str) -> ObjectKnowledge:
+        k = self.knowledge.get(slug)
+        if k is None:
+            s = self.sighting(slug)
+            k = ObjectKnowledge(slug=slug, center=tuple(s.center), axis_deg=float(s.axis_deg),
+                                support_deg=np.asarray(s.support_deg),
+                                support_m=np.asarray(s.support_m))
+            self.knowledge[slug] = k
+        return k
+
+    def referee(self):
+        if self._referee is None:
+            from hero_sim.hands.referee import Referee
+
+            self._referee = Referee()
+        return self._referee
+
+    # ------------------------------------------------------------------ physics
+    def sense(self, slug: str, group: str, rng: np.random.Generator) -> dict:
+        """Run procedure instance ``group`` on ``slug``; noise-free results are memoised."""
+        k = self.known(slug)
+        if not self.noise and group in k.sensed:
+            return k.sensed[group]
+        from hero_sim.senses import procedures
+
+        world = self.world(slug)
+        result = procedures.run_procedure(world, group, self.sighting(slug), rng=rng,
+                                          noise=self.noise)
+        if self.observer is not None:
+            for p in result.pings:
+                self.observer(ev.PingRecord(
+                    sim_time=self.clock, procedure=group, origin=np.asarray(p.origin),
+                    directions=np.asarray(p.directions), distances=np.asarray(p.distances),
+                    echo_range=p.range))
+        values = dict(result.values)
+        if not self.noise:
+            k.sensed[group] = values
+        return values
+
+    def grasp(self, slug: str, procedure: str, theta: int) -> GraspRecord:
+        """The outcome of ``procedure`` from ``theta`` on ``slug`` (simulated once)."""
+        k = self.known(slug)
+        rec = k.grasps.get((procedure, theta))
+        if rec is None:
+            out = self.referee().attempt(self.objects[slug], procedure, theta)
+            rec = GraspRecord(success=bool(out.success), cause=str(out.cause))
+            k.grasps[(procedure, theta)] = rec
+        return rec
+
+    def working_orientations(self, slug: str, procedure: str) -> list[int]:
+        return [t for t in APPROACHES if self.grasp(slug, procedure, t).success]
+
+    def fill(self, slug: str, sensing: bool = True, grasping: bool = True) -> ObjectKnowledge:
+        """Run every procedure (noise off) and every grasp on ``slug`` now."""
+        rng = np.random.default_rng(0)  # unused with noise off, but the API wants one
+        if sensing and not self.noise:
+            for group in dict.fromkeys(f.group_key for f in self.features):
+                self.sense(slug, group, rng)
+        if grasping:
+            for p in GRASP_PROCEDURES:
+                for t in APPROACHES:
+                    self.grasp(slug, p, t)
+        return self.known(slug)
+
+
+class RobotProbe:
+    """One object in front of the learner: the robot senses and grasps it in MuJoCo.
+
+    Args:
+        env: the run's shared environment.
+        slug: the object.
+        start: (distance in from the object's centre, orientation deg in its frame).
+        rng: this object's random stream (sonar noise).
+    """
+
+    def __init__(self, env: RobotEnvironment, slug: str, start: tuple[float, float],
+                 rng: np.random.Generator):
+        from hero_sim.hands import motion
+
+        self.env, self.name, self.rng = env, slug, rng
+        self._motion = motion
+        self._by_name = {f.name: f for f in env.features}
+        self._paid: set[str] = set()
+        self.k = env.known(slug)
+        self._obstacle = motion.obstacle_of(self.k)
+        d, t = start
+        self.pose: Pose = self._stand(in_to_m(d) - self.k.near_face(t), t)
+        self.position = f"{d:g}in,{t:g}deg (start)"
+        self.moves: list[dict] = []
+        self.procedures: list[str] = []
+        self.grasp_log: list[dict] = []
+
+    @property
+    def features(self) -> Sequence[Feature]:
+        return self.env.features
+
+    @property
+    def labels(self) -> Sequence[str]:
+        return self.env.labels
+
+    # ------------------------------------------------------------------ moving
+    def _stand(self, beyond_face_m: float, theta: float) -> Pose:
+        """The base pose with the sonar ``beyond_face_m`` beyond the near face along theta."""
+        return self._motion.stand_pose(self.k, beyond_face_m, theta)
+
+    def _move_seconds(self, target: Pose) -> float:
+        return float(self._motion.move_cost(self.pose, target, self._obstacle).seconds)
+
+    def _move(self, target: Pose, label: str) -> float:
+        seconds = self._move_seconds(target)
+        if seconds > 0:
+            self.moves.append({"from": self.position, "to": label, "seconds": seconds})
+            if self.env.observer is not None:
+                self.env.observer(ev.Moved(sim_time=self.env.clock, from_pose=self.pose,
+                                           to_pose=target, seconds=seconds, label=label))
+            self.env.clock += seconds
+        self.pose, self.position = target, label
+        return seconds
+
+    def _sensing_target(self, feature: Feature) -> tuple[Pose, str]:
+        d, t = parse_position(feature.group_key)
+        return self._stand(in_to_m(d), t), f"{d:g}in,{t:g}deg"
+
+    # ------------------------------------------------------------------ Probe
+    def cost(self, feature: str) -> float:
+        f = self._by_name[feature]
+        if f.group_key in self._paid:
+            return 0.0
+        target, _ = self._sensing_target(f)
+        return float(f.cost) + self._move_seconds(target)
+
+    def measure(self, feature: str) -> Measurement:
+        f = self._by_name[feature]
+        group = f.group_key
+        if group in self._paid:
+            return Measurement(values={}, cost=0.0)
+        target, label = self._sensing_target(f)
+        move = self._move(target, label)
+        values = self.env.sense(self.name, group, self.rng)
+        self._paid.add(group)
+        self.procedures.append(group)
+        self.env.clock += float(f.cost)
+        return Measurement(values=values, cost=float(f.cost) + move,
+                           details={"procedure": group, "move_seconds": move})
+
+    def attempt(self, label: str) -> Attempt:
+        procedure, theta = parse_grasp_label(label)
+        charge = self.env.grasp_costs != "ignore"
+        if procedure == NO_GRAB:
+            ok = all(not self.env.grasp(self.name, p, t).success
+                     for p in GRASP_PROCEDURES for t in APPROACHES)
+            cause = "" if ok else "a grasp can pick this object up"
+            self.grasp_log.append({"label": label, "success": ok, "cause": cause, "seconds": 0.0})
+            if self.env.observer is not None:
+                self.env.observer(ev.GraspAttempted(self.env.clock, label, ok, cause, 0.0))
+            return Attempt(label=NO_GRAB, success=ok, cost=0.0, cause=cause)
+        if theta is None:  # "don't care": approach from the orientation nearest to reach
+            theta = min(APPROACHES, key=lambda t: self._move_seconds(
+                self._stand(in_to_m(GRASP_DISTANCE_IN), t)))
+        target = self._stand(in_to_m(GRASP_DISTANCE_IN), theta)
+        if charge:
+            move = self._move(target, f"{GRASP_DISTANCE_IN}in,{theta}deg (grasp)")
+        else:
+            move = 0.0
+        rec = self.env.grasp(self.name, procedure, theta)
+        seconds = (GRASP_SECONDS[procedure] + move) if charge else 0.0
+        if charge:
+            self.env.clock += GRASP_SECONDS[procedure]
+        saved = label
+        if rec.success:
+            saved = canonical_label(procedure, theta,
+                                    self.env.working_orientations(self.name, procedure))
+        self.grasp_log.append({"label": label, "approach": theta, "success": rec.success,
+                               "cause": rec.cause, "seconds": seconds, "saved_as": saved})
+        if self.env.observer is not None:
+            self.env.observer(ev.GraspAttempted(self.env.clock, label, rec.success,
+                                                rec.cause, seconds))
+        return Attempt(label=saved, success=rec.success, cost=seconds, cause=rec.cause)

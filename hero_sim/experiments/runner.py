@@ -1,0 +1,311 @@
+"""Running robot scenarios: CS-HERO (Table 6) and the other learners over the MuJoCo probe.
+
+A scenario expands into independent runs, one per learner x object order x start pose
+(:func:`plan_runs`). A run (:func:`execute_run`, a top-level function so process pools
+and Ray can ship it) presents the training objects in its order, repeated, until the
+learner converges (the rule of :mod:`cslearn.runs`), then the test objects once each,
+and returns a JSON-ready dict. :func:`run_robot` runs them all and builds the result
+document of :mod:`hero_sim.experiments.results` with ``"kind": "robot"``.
+
+Before the runs, the physics every run will need is simulated once per object
+(:func:`prepare_knowledge`): what vision sees, every grasp from every approach (the
+referee's record), and -- with sensing noise off -- every sensing procedure at every
+position (Table 8's "complete object data were first collected"). Runs then read these
+records; with noise on they ray-cast every measurement afresh.
+
+Randomness: the object order of order ``o`` comes from ``default_rng([seed, 1, o])``;
+the sonar noise of the ``i``-th object of a run from
+``default_rng([seed, 2, o, s, i])`` (``s`` the start pose's index). Every learner thus
+meets the same objects in the same order with the same noise draws.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from cslearn.framework import run_object
+from cslearn.learners import make_learner
+from cslearn.runs import run_sequence
+
+from . import events as ev
+from .probe import ObjectKnowledge, RobotEnvironment, RobotProbe
+from .robot_scenario import RobotScenario
+
+#: Learner parameters the robot task uses unless the scenario's [params] says otherwise:
+#: CS-ID3 follows the nearest branch when no branch matches (Table 6, step 3f).
+ROBOT_DEFAULT_PARAMS: dict[str, dict] = {"cs-id3": {"fallback": "nearest"}}
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run, picklable. ``key`` names it uniquely within its scenario and seed."""
+
+    key: str
+    scenario: RobotScenario
+    learner: str
+    order_index: int
+    start_index: int
+    start: tuple[float, float]
+    seed: int
+    with_trace: bool = False
+    record_path: str | None = None
+    knowledge: Mapping[str, ObjectKnowledge] = field(default_factory=dict, compare=False)
+
+
+def learner_params(scenario: RobotScenario, name: str) -> dict:
+    params = dict(ROBOT_DEFAULT_PARAMS.get(name, {}))
+    params.update(scenario.params.get(name, {}))
+    return params
+
+
+def object_order(scenario: RobotScenario, seed: int, order_index: int) -> list[str]:
+    rng = np.random.default_rng([seed, 1, order_index])
+    return [scenario.training[i] for i in rng.permutation(len(scenario.training))]
+
+
+def plan_runs(scenario: RobotScenario, learners: Sequence[str], seed: int,
+              knowledge: Mapping[str, ObjectKnowledge] | None = None) -> list[RunSpec]:
+    """Every run of the scenario; the first run of each learner keeps its trace."""
+    specs = []
+    for name in learners:
+        first = True
+        for o in range(scenario.orders):
+            for s, start in enumerate(scenario.start_poses):
+                specs.append(RunSpec(
+                    key=f"{name}/order{o}/start{s}", scenario=scenario, learner=name,
+                    order_index=o, start_index=s, start=start, seed=seed, with_trace=first,
+                    knowledge=dict(knowledge or {}),
+                ))
+                first = False
+    return specs
+
+
+def environment(scenario: RobotScenario, knowledge=None, observer=None) -> RobotEnvironment:
+    return RobotEnvironment(scenario.objects(), noise=scenario.noise,
+                            grasp_costs=scenario.grasp_costs,
+                            placement_yaw=scenario.placement_yaw, knowledge=knowledge,
+                            observer=observer)
+
+
+# ------------------------------------------------------------------ physics up front
+@dataclass(frozen=True)
+class PrepareSpec:
+    key: str
+    scenario: RobotScenario
+    slug: str
+
+
+def prepare_object(spec: PrepareSpec) -> ObjectKnowledge:
+    """Simulate what every run will need of one object (see the module doc)."""
+    env = environment(spec.scenario)
+    return env.fill(spec.slug, sensing=not spec.scenario.noise, grasping=True)
+
+
+def prepare_knowledge(scenario: RobotScenario, map_fn: Callable = map) -> dict[str, ObjectKnowledge]:
+    specs = [PrepareSpec(key=slug, scenario=scenario, slug=slug) for slug in scenario.objects()]
+    return {s.slug: k for s, k in zip(specs, map_fn(prepare_object, specs))}
+
+
+# ------------------------------------------------------------------ one run
+def _robot_trace(records, probes: dict[int, RobotProbe]) -> list[dict]:
+    from .results import trace
+
+    out = trace(records)
+    for item in out:
+        p = probes.get(item["index"])
+        if p is not None:
+            item["moves"] = p.moves
+            item["procedures"] = p.procedures
+            item["grasps"] = p.grasp_log
+    return out
+
+
+def execute_run(spec: RunSpec, observer: ev.Observer | None = None) -> dict:
+    """Run one learner over one object order from one start pose (see the module doc)."""
+    sc = spec.scenario
+    t0 = time.perf_counter()
+    env = environment(sc, knowledge={k: v for k, v in spec.knowledge.items()}, observer=observer)
+    learner = make_learner(spec.learner, env.features, **learner_params(sc, spec.learner))
+    order = object_order(sc, spec.seed, spec.order_index)
+    probes: dict[int, RobotProbe] = {}
+
+    def probe(i: int) -> RobotProbe:
+        slug = order[i % len(order)]
+        rng = np.random.default_rng([spec.seed, 2, spec.order_index, spec.start_index, i])
+        p = RobotProbe(env, slug, spec.start, rng)
+        if spec.with_trace:
+            probes[i + 1] = p
+        if observer is not None:
+            observer(ev.ObjectStarted(index=i, slug=slug, sim_time=env.clock, cost_so_far=0.0))
+        return p
+
+    result = run_sequence(learner, probe, window=sc.window, max_objects=sc.max_objects)
+    out: dict = {"key": spec.key, "learner": spec.learner, "order": spec.order_index,
+                 "start": list(spec.start), "metrics": result.metrics(),
+                 "objects_seen": len(result.records), "prefix": result.prefix}
+    if spec.with_trace:
+        out["trace"] = _robot_trace(result.records, probes)
+    if sc.test:
+        out["test"] = _test_phase(spec, env, learner)
+    if sc.compare_trees and spec.learner in ("cs-id3", "id3"):
+        out["trees"] = compare_trees(spec, env, learner)
+    out["wall_seconds"] = time.perf_counter() - t0
+    return out
+
+
+def _test_phase(spec: RunSpec, env: RobotEnvironment, learner) -> dict:
+    """Each test object once, after training; failures are recovered (Table 6, step 4)."""
+    objects, first, overall, costs = [], 0, 0, []
+    for j, slug in enumerate(spec.scenario.test):
+        rng = np.random.default_rng([spec.seed, 3, spec.order_index, spec.start_index, j])
+        p = RobotProbe(env, slug, spec.start, rng)
+        rec = run_object(learner, p, index=j + 1)
+        ok_first = not rec.error
+        ok_any = rec.correct is not None
+        first += ok_first
+        overall += ok_any
+        costs.append(rec.cost)
+        objects.append({"object": slug, "predicted": rec.predicted, "correct": rec.correct,
+                        "first_attempt_success": ok_first, "success": ok_any,
+                        "attempts": [a.label for a in rec.attempts], "cost": rec.cost,
+                        "procedures": p.procedures})
+    n = len(spec.scenario.test)
+    return {"objects": objects, "first_attempt_success": first, "overall_success": overall,
+            "count": n, "avg_cost": float(np.mean(costs)) if costs else None}
+
+
+def compare_trees(spec: RunSpec, env: RobotEnvironment, learner) -> dict:
+    """Average execution cost of the full tree built with I^2/C against I alone.
+
+    Both trees are built from the same saved descriptions (the learner's library after
+    training); each classifies every training object once through a fresh probe from the
+    run's start pose, paying sensing and moving costs.
+    """
+    from cslearn.measures import get_measure
+    from cslearn.tree import build_tree, tree_cost
+
+    lib = learner.library
+    # Build with the costs seen from the start pose of a representative object.
+    slugs = list(dict.fromkeys(spec.scenario.training))
+    start_probe = RobotProbe(env, slugs[0], spec.start, np.random.default_rng(0))
+    out = {}
+    for label, name in (("i2/c", "i2/c"), ("i", "i")):
+        tree = build_tree(lib, get_measure(name), cost_fn=start_probe.cost)
+        probes = (RobotProbe(env, s, spec.start, np.random.default_rng([spec.seed, 4, k]))
+                  for k, s in enumerate(slugs))
+        out[label] = tree_cost(tree, lib, probes, fallback="nearest")
+    out["reduction"] = (1.0 - out["i2/c"] / out["i"]) if out["i"] else None
+    return out
+
+
+# ------------------------------------------------------------------ measuring everything
+def full_tour_cost(env: RobotEnvironment, slug: str, start: tuple[float, float]) -> float:
+    """What measuring all 72 features costs from ``start``, visiting the cheapest next.
+
+    This is ID3's strategy (c = infinity) priced by the same sensing and moving costs:
+    the "against measuring every feature" figure of the expanded experiment.
+    """
+    p = RobotProbe(env, slug, start, np.random.default_rng(0))
+    groups: dict[str, object] = {}
+    for f in env.features:
+        groups.setdefault(f.group_key, f)
+    total = 0.0
+    remaining = dict(groups)
+    while remaining:
+        name, f = min(remaining.items(), key=lambda kv: p.cost(kv[1].name))
+        total += p.cost(f.name)
+        target, label = p._sensing_target(f)
+        p.pose, p.position = target, label  # cost only: nothing is sensed here
+        p._paid.add(name)
+        del remaining[name]
+    return total
+
+
+# ------------------------------------------------------------------ the whole scenario
+def _block(results: Sequence[dict]) -> dict:
+    from .results import METRICS, _mean, _sd
+
+    per_run = [r["metrics"] for r in results]
+    block: dict = {m: _mean([p[m] for p in per_run]) for m in METRICS}
+    block["runs"] = len(results)
+    block["converged_runs"] = int(sum(bool(p["converged"]) for p in per_run))
+    block["sd"] = {m: _sd([p[m] for p in per_run]) for m in METRICS}
+    traced = [r for r in results if "trace" in r]
+    block["trace"] = traced[0]["trace"] if traced else []
+    tests = [r["test"] for r in results if "test" in r]
+    if tests:
+        block["test"] = {
+            "objects": tests[0]["objects"] if len(tests) == 1 else
+            [o for t in tests for o in t["objects"]],
+            "first_attempt_success": _mean([t["first_attempt_success"] for t in tests]),
+            "overall_success": _mean([t["overall_success"] for t in tests]),
+            "count": tests[0]["count"],
+            "avg_cost": _mean([t["avg_cost"] for t in tests]),
+        }
+    trees = [r["trees"] for r in results if "trees" in r]
+    if trees:
+        block["trees"] = {k: _mean([t[k] for t in trees]) for k in ("i2/c", "i", "reduction")}
+    return block
+
+
+def run_robot(scenario: RobotScenario, learners: Sequence[str], seed: int, *,
+              executor=None, jsonl_path=None, resume: bool = False, progress: bool = True,
+              record_paths: Callable[[Sequence[str]], Sequence] | None = None) -> dict:
+    """Run every run of a robot scenario and return the result document.
+
+    Args:
+        executor: a :mod:`hero_sim.experiments.sweep` executor (default: serial).
+        jsonl_path: stream of finished runs (resume reads it).
+        record_paths: run keys -> recording path (or None) per run.
+    """
+    from . import results as res
+    from .sweep import SerialExecutor, run_sweep
+
+    t0 = time.perf_counter()
+    executor = executor or SerialExecutor()
+    pre = [PrepareSpec(key=f"prepare/{slug}", scenario=scenario, slug=slug)
+           for slug in scenario.objects()]
+    prepared = list(_executor_map(executor, prepare_object, pre))
+    knowledge = {s.slug: k for s, k in zip(pre, prepared)}
+    t_prepare = time.perf_counter() - t0
+
+    specs = plan_runs(scenario, learners, seed, knowledge)
+    if record_paths is not None:
+        paths = record_paths([s.key for s in specs])
+        specs = [dataclasses.replace(s, record_path=None if p is None else str(p))
+                 for s, p in zip(specs, paths)]
+    identity = {"scenario": scenario.name, "seed": seed, "learners": list(learners),
+                "noise": scenario.noise}
+    outs = run_sweep(specs, execute_run, executor, jsonl_path, resume=resume,
+                     progress=progress, sweep=identity)
+    blocks = {name: _block([o for o in outs if o["learner"] == name]) for name in learners}
+    extra: dict = {}
+    first_test = next((blocks[n]["test"] for n in learners if "test" in blocks[n]), None)
+    if first_test is not None:
+        extra["test"] = first_test
+    # The cost of measuring everything, for comparison (same start poses, same objects).
+    env = environment(scenario, knowledge=knowledge)
+    extra["all_features_cost"] = float(np.mean([
+        full_tour_cost(env, slug, start) for slug in scenario.training
+        for start in scenario.start_poses]))
+    extra["wall_seconds"] = {"prepare": t_prepare, "total": time.perf_counter() - t0}
+    return res.document(scenario.name, "robot", seed, blocks, **extra)
+
+
+def _executor_map(executor, fn, specs):
+    """Map ``fn`` over ``specs`` on the sweep executor, results in spec order."""
+    from .sweep import SerialExecutor, _Failure, _raise_failure
+
+    if isinstance(executor, SerialExecutor) or not specs:
+        return [fn(s) for s in specs]
+    out = [None] * len(specs)
+    for i, (_, result) in executor.run(fn, specs, lambda *a, **k: None):
+        if isinstance(result, _Failure):
+            raise _raise_failure(result)
+        out[i] = result
+    return out
