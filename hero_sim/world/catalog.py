@@ -325,9 +325,12 @@ def object_from_table(table: Mapping[str, Any], source: str, key: str) -> Object
     opening: str | None = None
     if isinstance(facing_raw, str):
         if shape != "open-box" or placement != "lying":
+            hint = (" (an open box's opening is its +x face, size[0] deep; one with the "
+                    "opening up rests on its back: placement = \"lying\", facing = \"up\")"
+                    if shape == "open-box" else "")
             raise ScenarioError(source, f"{key}.facing",
                                 f"{facing_raw!r} is only valid for a lying open-box; "
-                                "give degrees (a number)")
+                                f"give degrees (a number){hint}")
         opening = _choice(facing_raw, source, f"{key}.facing", ("up", "down"))
         facing = 0.0
     else:

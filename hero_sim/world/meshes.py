@@ -38,6 +38,8 @@ SECTIONS = 48
 #: Boxes in a cup's wall ring (MuJoCo's mug uses a ring of boxes too).
 RING_BOXES = 16
 FORMAT_VERSION = 1
+#: Metres between the floor and the bottom of an upright cup's wall boards.
+BOARD_LIFT = 0.0005
 #: Metres by which the hub vertex of a revolved cap sits off the axis (see _revolve).
 AXIS_HUB_OFFSET = (2.3e-4, 1.7e-4)
 #: Inches by which a hull piece next to a body cylinder stays inside the body's radius.
@@ -204,9 +206,11 @@ def _cup(spec: ObjectSpec):
     t, b = spec.wall * INCH, spec.bottom * INCH
     alpha = math.atan2(r2 - r1, h)
     # Ring of boxes along the wall, each a board t thick tilted by the taper angle. The
-    # outer bottom edge sits on z = 0 and the inner top edge on the rim plane z = h.
+    # inner top edge is on the rim plane z = h; the outer bottom edge stops BOARD_LIFT
+    # above the floor, so an upright cup stands on its base disc (a few contacts, not 32
+    # board corners) while an upside-down one stands on its rim.
     n_hat_z = -math.sin(alpha)
-    z_bot = -n_hat_z * t / 2
+    z_bot = -n_hat_z * t / 2 + BOARD_LIFT
     z_top = h + n_hat_z * t / 2
     length = (z_top - z_bot) / math.cos(alpha)
     r_mid = lambda z: r1 + (r2 - r1) * z / h - t / (2 * math.cos(alpha))  # noqa: E731
