@@ -54,6 +54,8 @@ def fake_run(spec) -> dict:
         raise ScenarioError("x.toml", "seed", "must be an integer")
     if spec.fail == "bug":
         raise ZeroDivisionError("division by zero in the runner")
+    if spec.fail == "crash":
+        os._exit(3)  # a worker that dies (segfault, out of memory)
     time.sleep(spec.delay)
     n = int(spec.key.split("-")[1])
     value = (n * 7919 + spec.seed * 104729) % 1000
@@ -134,6 +136,13 @@ def test_failed_runs_raise_with_the_run_key(tmp_path):
     assert [r["key"] for r in result_lines(tmp_path / "a.jsonl")] == ["run-0"]
     with pytest.raises(SweepRunError, match="(?s)ZeroDivisionError.*worker traceback"):
         run_sweep([replace(runs[0], fail="bug")], fake_run, SerialExecutor(), progress=False)
+
+
+def test_a_dying_worker_stops_the_sweep_with_a_resume_hint(tmp_path):
+    runs = [replace(s, delay=0.2) for s in specs(3)]
+    runs[1] = replace(runs[1], fail="crash")
+    with pytest.raises(SweepRunError, match="worker process died.*--resume"):
+        run_sweep(runs, fake_run, ProcessExecutor(2), tmp_path / "c.jsonl", progress=False)
 
 
 # ---------------------------------------------------------------------- resume

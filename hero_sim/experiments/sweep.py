@@ -234,6 +234,7 @@ class ProcessExecutor:
     def run(self, fn, specs, on_objects):
         import multiprocessing
         from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+        from concurrent.futures.process import BrokenProcessPool
 
         workers = min(self.workers, len(specs))
         if workers <= 1:
@@ -251,7 +252,15 @@ class ProcessExecutor:
             while pending:
                 done, _ = wait(pending, return_when=FIRST_COMPLETED)
                 for future in done:
-                    yield pending.pop(future), future.result()
+                    index = pending.pop(future)
+                    try:
+                        outcome = future.result()
+                    except BrokenProcessPool as exc:
+                        raise SweepRunError(
+                            f"a worker process died while running {specs[index].key} (a "
+                            "crash or out of memory); the finished runs are stored -- "
+                            "continue with --resume, or use fewer --workers") from exc
+                    yield index, outcome
             finished = True
         finally:
             if not finished:
@@ -307,7 +316,7 @@ class RayExecutor:
                                  "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}})
                 else:
                     ray.init(address=self.address, log_to_driver=False)
-            except ConnectionError as exc:
+            except Exception as exc:  # Ray raises ConnectionError, RuntimeError, ...
                 raise CSHeroError(f"cannot connect to the Ray cluster at '{self.address}': "
                                   f"{exc}; check --address (e.g. auto, host:6379, "
                                   "ray://host:10001)") from exc
