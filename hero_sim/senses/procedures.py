@@ -39,11 +39,13 @@ How each procedure derives its features (heights above the floor, in inches):
   sides in that row -- the beam went into an opening framed by walls.
 * ``D-Scan-0.3`` -> ``Height``, ``Depth``, ``Top-Hole?``: a survey pass with the beam
   pointing down from 24 in, in 1 in steps along the line through the centre at
-  ``theta``, finds the top; the scan pass then steps along the same line in 0.3 in, 6 in
-  above that top. ``Height`` is the highest echo (sonar height minus range); ``Depth``
-  the extent of pings echoing from more than 0.3 in above the floor, less the beam
-  footprint as for ``Width``; ``Top-Hole?`` the dip test of ``Front-Hole?`` on the scan
-  pass (the rim frames an opening; the inside bottom is more than 1 in deeper).
+  ``theta``, finds the top; the scan pass then steps in 0.3 in along that line and along
+  parallel lines 1 in apart (out to each side until a line sees nothing), 6 in above the
+  surveyed top, from 2 in before the near face to 2 in past the far face. ``Height`` is
+  the highest echo (sonar height minus range); ``Depth`` the widest line's extent of
+  pings echoing from more than 0.3 in above the floor, less the beam footprint as for
+  ``Width``; ``Top-Hole?`` the dip test of ``Front-Hole?`` on some line (the rim frames
+  an opening; the inside bottom is more than 1 in deeper).
 
 Costs are Table 4's durations; moving to the position is priced by
 :mod:`hero_sim.hands.motion`.
@@ -417,20 +419,33 @@ def _d_scan(s: _Sonar, sighting, d: float, theta: float) -> tuple[float, float, 
             top = max(top, z_hi - p.range)
     z = top + in_to_m(SCAN_STANDOFF_IN)
     pos = line(-(far + in_to_m(D_SCAN_MARGIN_IN)), near + in_to_m(D_SCAN_MARGIN_IN), in_to_m(SCAN_STEP_IN))
-    ranges = []
-    for a in pos:
-        p = s.ping(np.array([c[0] + a * u[0], c[1] + a * u[1], z]), down, heading, side)
-        ranges.append(p.range)
-    heights = np.array([np.nan if r is None else z - r for r in ranges])
-    on = np.nan_to_num(heights, nan=-1.0) > in_to_m(FLOOR_GATE_IN)
-    if not on.any():
-        return 0.0, 0.0, False
-    idx = np.nonzero(on)[0]
-    rr = np.array([ranges[i] for i in idx])
-    depth = _edge_corrected_extent(-pos[idx], rr, s.beam) if len(idx) else 0.0
-    height = float(np.nanmax(heights[idx]))
-    hole = _dips(ranges[idx[0] : idx[-1] + 1]) >= HOLE_MIN_PINGS
-    return height / INCH, depth / INCH, hole
+    lateral = np.array([-u[1], u[0]])
+    # Only lines well inside the silhouette may find the top's opening: a line just past
+    # a lying cup's rim looks over the thin rim into its mouth.
+    inner = max(sighting.near_face(theta + 90.0), sighting.near_face(theta - 90.0)) - in_to_m(1.0)
+    height = depth = 0.0
+    dips = 0
+    # Lines 1 in apart, out from the centre line to each side until one sees nothing
+    # above the floor: a lying tumbler is highest and deepest at its rim, off-centre.
+    for sign in (1.0, -1.0):
+        for k in range(0 if sign > 0 else 1, MAX_ROWS):
+            off = sign * k * in_to_m(ROW_STEP_IN)
+            base = c + off * lateral
+            ranges = []
+            for a in pos:
+                p = s.ping(np.array([base[0] + a * u[0], base[1] + a * u[1], z]), down, heading, side)
+                ranges.append(p.range)
+            heights = np.array([np.nan if r is None else z - r for r in ranges])
+            on = np.nan_to_num(heights, nan=-1.0) > in_to_m(FLOOR_GATE_IN)
+            if not on.any():
+                break
+            idx = np.nonzero(on)[0]
+            rr = np.array([ranges[i] for i in idx])
+            depth = max(depth, _edge_corrected_extent(-pos[idx], rr, s.beam))
+            height = max(height, float(np.nanmax(heights[idx])))
+            if abs(off) <= max(0.0, inner) + 1e-9:
+                dips = max(dips, _dips(ranges[idx[0] : idx[-1] + 1]))
+    return height / INCH, depth / INCH, dips >= HOLE_MIN_PINGS
 
 
 def _park(s: _Sonar, sighting, d: float, theta: float) -> None:

@@ -67,8 +67,8 @@ class BeamModel:
     """
 
     half_angle_deg: float = 6.0
-    ring_fractions: tuple[float, ...] = (1 / 3, 2 / 3, 1.0)
-    ring_rays: tuple[int, ...] = (8, 16, 24)
+    ring_fractions: tuple[float, ...] = (0.25, 0.5, 0.75, 1.0)
+    ring_rays: tuple[int, ...] = (8, 16, 24, 32)
     incidence_cutoff_deg: float = 70.0
     min_range_in: float = 3.0
     max_range_in: float = 420.0
