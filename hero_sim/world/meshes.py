@@ -176,19 +176,6 @@ def _cylinder(radius_in: float, z0_in: float, z1_in: float) -> CollisionPiece:
                           (0.0, 0.0, (z0_in + z1_in) / 2 * INCH))
 
 
-def _quat_axis_angle(axis, angle: float) -> tuple[float, float, float, float]:
-    axis = np.asarray(axis, float) / np.linalg.norm(axis)
-    s = math.sin(angle / 2)
-    return (math.cos(angle / 2), axis[0] * s, axis[1] * s, axis[2] * s)
-
-
-def _quat_mul(p, q):
-    w1, x1, y1, z1 = p
-    w2, x2, y2, z2 = q
-    return (w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2)
-
-
 def cup_profile(spec: ObjectSpec) -> list[tuple[float, float]]:
     """The (r, z) profile in inches of a cup's wall solid, outside then inside."""
     r1, r2, h = spec.bottom_diameter / 2, spec.top_diameter / 2, spec.height
@@ -200,6 +187,8 @@ def cup_profile(spec: ObjectSpec) -> list[tuple[float, float]]:
 
 
 def _cup(spec: ObjectSpec):
+    from trimesh import transformations as tf
+
     verts, faces = _revolve(cup_profile(spec))
     r1, r2, h = (v * INCH for v in (spec.bottom_diameter / 2, spec.top_diameter / 2,
                                     spec.height))
@@ -221,7 +210,8 @@ def _cup(spec: ObjectSpec):
     for k in range(RING_BOXES):
         phi = 2 * math.pi * k / RING_BOXES
         # local x: radial (wall normal before tilt), y: tangential, z: along the wall
-        q = _quat_mul(_quat_axis_angle((0, 0, 1), phi), _quat_axis_angle((0, 1, 0), alpha))
+        q = tf.quaternion_multiply(tf.quaternion_about_axis(phi, (0, 0, 1)),
+                                   tf.quaternion_about_axis(alpha, (0, 1, 0)))  # w, x, y, z
         pos = (rc * math.cos(phi), rc * math.sin(phi), zc)
         pieces.append(CollisionPiece("box", (t / 2, half_width, length / 2),
                                      tuple(round(v, 9) for v in pos),
@@ -237,16 +227,15 @@ def _cup(spec: ObjectSpec):
                       -math.sin(alpha)])
     normal = _nearest_hull_normal(pieces, board)
     return verts, faces, pieces, {"taper_deg": math.degrees(alpha),
-                                  "lying_down_normal": [round(v, 9) for v in normal]}
+                                  "lying_down_normal": [_fmt(v) for v in normal]}
 
 
 def _corners(piece: CollisionPiece) -> np.ndarray:
     """The 8 corners of a box piece in the own frame."""
+    from trimesh import transformations as tf
+
     signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-    w, x, y, z = piece.quat
-    rot = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                    [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                    [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    rot = tf.quaternion_matrix(piece.quat)[:3, :3]
     return (signs * np.asarray(piece.size)) @ rot.T + np.asarray(piece.pos)
 
 
@@ -414,7 +403,8 @@ def generate(spec: ObjectSpec) -> Geometry:
 
 
 def _fmt(x: float) -> float:
-    return float(f"{x:.10g}")
+    """Ten significant digits, and never -0.0, so the text is stable across platforms."""
+    return float(f"{x:.10g}") + 0.0
 
 
 def write_geometry(geom: Geometry, spec: ObjectSpec, folder: Path) -> list[Path]:
