@@ -131,6 +131,22 @@ class ObjectState:
                 best, best_cost = f.name, c
         return best
 
+    def next_of_all(self, features: Sequence[Feature]) -> str | None:
+        """The next feature for a learner that measures every feature (ID3, IBL).
+
+        Ordered by the state-dependent surcharge first (what the probe asks beyond the
+        feature's base cost -- a robot's moving cost), then by cost: everything measurable
+        where the robot stands is measured before it moves on, and the nearest position
+        comes next. Without surcharges (table domains) this is simply the cheapest.
+        """
+        best, best_key = None, None
+        for f in self.untried(features):
+            c = self.cost(f.name)
+            key = (round(max(0.0, c - float(f.cost)), 9), c)
+            if best_key is None or key < best_key:
+                best, best_key = f.name, key
+        return best
+
     def known(self, feature: str) -> bool:
         return feature in self.values
 

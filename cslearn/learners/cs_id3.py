@@ -30,17 +30,18 @@ import numpy as np
 from ..features import Feature
 from ..framework import Learner, ObjectState
 from ..library import majority
-from ..measures import get_measure
+from ..measures import TIE_TOLERANCE, get_measure
 from ..tree import Node, build_tree, follow, node_step, signature
 
 
 class CSID3(Learner):
     """CS-ID3. Args: features; ``measure`` (a name of :data:`cslearn.measures.MEASURES`);
     ``c`` the discrimination distance (0; ``inf`` measures every feature); ``fallback``
-    ``"unknown"`` or ``"nearest"``."""
+    ``"unknown"`` or ``"nearest"``; ``tie_tolerance`` the relative score difference
+    under which two features tie and the one declared first wins."""
 
     name = "cs-id3"
-    PARAMS = ("measure", "c", "fallback")
+    PARAMS = ("measure", "c", "fallback", "tie_tolerance")
 
     def __init__(
         self,
@@ -48,8 +49,10 @@ class CSID3(Learner):
         measure: str = "i2/c",
         c: float = 0.0,
         fallback: str = "unknown",
+        tie_tolerance: float = TIE_TOLERANCE,
     ):
         super().__init__(features)
+        self.tie_tolerance = float(tie_tolerance)
         if fallback not in ("unknown", "nearest"):
             raise ValueError(f"fallback must be 'unknown' or 'nearest', not {fallback!r}")
         self.measure_name = measure
@@ -80,7 +83,7 @@ class CSID3(Learner):
             return majority(self.library, node["idx"])
         cand = node["cand"]
         costs = np.array([state.cost(self.features[j].name) for j in cand], float)
-        step = node_step(self.library, node["idx"], cand, self.measure, costs)
+        step = node_step(self.library, node["idx"], cand, self.measure, costs, self.tie_tolerance)
         node["step"] = step
         return step.label if step.feature is None else None
 
@@ -98,7 +101,7 @@ class CSID3(Learner):
 
     def discriminate(self, state: ObjectState, error: bool) -> str | None:
         if np.isinf(self.c):
-            return state.cheapest(self.features)  # c = infinity: every feature
+            return state.next_of_all(self.features)  # c = infinity: every feature
         if not self.conflicting(state).size:
             return None
         return state.cheapest(self.features)
@@ -130,5 +133,5 @@ class CSID3(Learner):
     def tree(self) -> Node:
         """The full tree this learner would build from its library (base feature costs)."""
         if self._tree_cache is None or self._tree_cache[0] != self.library.version:
-            self._tree_cache = (self.library.version, build_tree(self.library, self.measure))
+            self._tree_cache = (self.library.version, build_tree(self.library, self.measure, tolerance=self.tie_tolerance))
         return self._tree_cache[1]

@@ -29,7 +29,7 @@ class IBL(Learner):
         return nearest_class(self.library, idx, d.now)
 
     def select(self, state: ObjectState, idx) -> str | None:
-        return state.cheapest(self.features)
+        return state.next_of_all(self.features)
 
     def discriminate(self, state: ObjectState, error: bool) -> str | None:
         return None  # every feature is known already

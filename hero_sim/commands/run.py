@@ -15,7 +15,7 @@ import sys
 from cslearn.errors import UnknownNameError
 
 # The scenario `cshero run` runs when none is named (the lead switches it to "quickstart").
-DEFAULT_SCENARIO = "simple_example"
+DEFAULT_SCENARIO = "quickstart"
 
 # kind -> "module:function". The function takes (scenario, learners, seed) and returns
 # (result document, human-readable text).
@@ -34,6 +34,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
     parser.add_argument("--json", default=None, metavar="PATH",
                         help="write the result document to PATH ('-': stdout, tables to stderr)")
+    parser.add_argument("--no-noise", action="store_true",
+                        help="robot scenarios: switch the sonar noise off")
+    from hero_sim.experiments.sweep import add_sweep_arguments
+
+    add_sweep_arguments(parser)
 
 
 def main(args: argparse.Namespace) -> int:
@@ -54,7 +59,10 @@ def main(args: argparse.Namespace) -> int:
     scenario = dataclasses.replace(scenario, seed=seed)
     module_name, func_name = KIND_RUNNERS[scenario.kind].split(":")
     runner = getattr(importlib.import_module(module_name), func_name)
-    doc, text = runner(scenario, learners, seed)
+    if scenario.kind == "robot":
+        doc, text = runner(scenario, learners, seed, args)
+    else:
+        doc, text = runner(scenario, learners, seed)
     human = sys.stderr if args.json == "-" else sys.stdout
     res.print_human(text, human)
     if args.json:

@@ -157,7 +157,7 @@ class RobotEnvironment:
         if self._referee is None:
             from hero_sim.hands.referee import Referee
 
-            self._referee = Referee()
+            self._referee = Referee(placement=(0.0, 0.0, self.placement_yaw))
         return self._referee
 
     # ------------------------------------------------------------------ physics
@@ -249,6 +249,8 @@ class RobotProbe:
         return self._motion.stand_pose(self.k, beyond_face_m, theta)
 
     def _move_seconds(self, target: Pose) -> float:
+        if np.allclose(target, self.pose, atol=1e-9):
+            return 0.0  # already standing there
         return float(self._motion.move_cost(self.pose, target, self._obstacle).seconds)
 
     def _move(self, target: Pose, label: str) -> float:
