@@ -353,6 +353,10 @@ def object_from_table(table: Mapping[str, Any], source: str, key: str) -> Object
         smallest = min(fields["size"])
         if shape == "open-box" and opening is None:
             opening = "side"
+    if shape == "cup" and fields["bottom"] >= fields["height"] / 2:
+        raise ScenarioError(source, f"{key}.bottom",
+                            f"base {fields['bottom']} in is too thick for a cup "
+                            f"{fields['height']} in tall")
     if 2.5 * wall >= smallest:
         raise ScenarioError(source, f"{key}.wall",
                             f"wall {wall} in is too thick for an object {smallest} in across")

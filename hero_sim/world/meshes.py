@@ -203,9 +203,9 @@ def _cup(spec: ObjectSpec):
     z_top = h + n_hat_z * t / 2
     length = (z_top - z_bot) / math.cos(alpha)
     r_mid = lambda z: r1 + (r2 - r1) * z / h - t / (2 * math.cos(alpha))  # noqa: E731
-    half_width = (r_mid(z_top)) * math.tan(math.pi / RING_BOXES)  # boxes meet at the rim
+    half_width = r_mid(z_top) * math.tan(math.pi / RING_BOXES)  # boxes meet at the rim
     zc = (z_bot + z_top) / 2
-    rc = r_mid(zc) + 0.0
+    rc = r_mid(zc)
     pieces = []
     for k in range(RING_BOXES):
         phi = 2 * math.pi * k / RING_BOXES
@@ -373,6 +373,8 @@ _BUILDERS = {"cup": _cup, "bottle": _bottle, "box": _closed_box, "open-box": _op
 def generate(spec: ObjectSpec) -> Geometry:
     """Build the geometry of ``spec``'s physical object in memory (needs trimesh)."""
     if spec.shape == "can":
+        # The soda can's necked, recessed lid has fixed 12 oz-can proportions; other cans
+        # (the tennis can, user cans) are plain closed cylinders.
         builder = _soda_can if spec.geometry_key.startswith("soda-can") else _plain_can
     else:
         builder = _BUILDERS[spec.shape]
