@@ -114,9 +114,9 @@
               <body name="hand" pos="0.03 0 0" gravcomp="1">
                 <inertial pos="0.025 0 0" mass="0.4" diaginertia="0.0006 0.0004 0.0006"/>
                 <joint name="wrist_roll" class="wrist" axis="1 0 0" range="-3.2 3.2"/>
-                <geom name="palm" class="visual" size="0.025 0.065 0.025" pos="0.025 0 0"
+                <geom name="palm" class="visual" size="0.025 0.065 0.018" pos="0.025 0 0"
                   material="arm_grey"/>
-                <geom name="palm_col" class="collision" type="box" size="0.025 0.065 0.025"
+                <geom name="palm_col" class="collision" type="box" size="0.025 0.065 0.018"
                   pos="0.025 0 0"/>
                 <geom name="sonar_disc" class="visual" type="cylinder" size="0.018 0.003"
                   pos="0.051 0 0" zaxis="1 0 0" material="sonar_gold"/>
