@@ -36,7 +36,7 @@ import sys
 import threading
 import time
 import traceback
-from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
@@ -445,7 +445,11 @@ class _Stream:
         os.fsync(self._file.fileno())
 
     def append(self, key: str, seconds: float, result: dict) -> dict:
-        line = json.dumps({"key": key, "seconds": round(seconds, 3), "result": result})
+        try:
+            line = json.dumps({"key": key, "seconds": round(seconds, 3), "result": result})
+        except TypeError as exc:
+            raise TypeError(f"the result of run {key} is not JSON-serialisable: {exc}; "
+                            "return builtins (lists, not numpy arrays)") from exc
         self._write(line)
         return json.loads(line)
 
@@ -636,7 +640,7 @@ def run_sweep(specs: Sequence[Any], fn: Callable[[Any], dict],
             for i, (seconds, result) in runs:
                 spec = todo[i]
                 if isinstance(result, _Failure):
-                    raise _raise_failure(result)
+                    raise _failure_error(result)
                 if stream is not None:
                     stored_row = stream.append(spec.key, seconds, result)
                     result = stored_row["result"]
@@ -673,7 +677,7 @@ class SweepRunError(RuntimeError):
     """A run of a sweep failed with a programming error; the message holds its traceback."""
 
 
-def _raise_failure(failure: _Failure) -> Exception:
+def _failure_error(failure: _Failure) -> Exception:
     if failure.user_error:
         return CSHeroError(f"run {failure.key}: {failure.message}")
     return SweepRunError(f"run {failure.key} failed with {failure.type_name}: "
