@@ -139,7 +139,7 @@ _MAG_BOX = dict(key="magazine-box-9x4x7", shape="open-box", size=(7.0, 4.0, 9.0)
 
 _ALL: tuple[ObjectSpec, ...] = (
     # --- training objects (Table 7) ---
-    _cup("coffee-cup-8oz", "coffee-cup-8oz", "upright", 3.1, 3.5, 2.1, 0.09, 0.09, 0.004,
+    _cup("coffee-cup-8oz", "coffee-cup-8oz", "upright", 3.1, 3.5, 2.1, 0.09, 0.12, 0.004,
          text="8 oz. Styrofoam coffee cup"),
     _can("soda-can-upright", "soda-can-12oz", "can", "upright", 4.83, 2.6, 0.004, 0.015,
          text="12 oz. soda can (upright)"),
