@@ -136,9 +136,12 @@ def main(args: argparse.Namespace) -> int:
     agreement = sum(agrees(r) for r in listed) / len(listed) if listed else 0.0
     doc = {"objects": rows, "agreement": agreement}
     text = format_matrix(rows)
+    deepest = max((r["max_penetration_mm"] for r in rows.values()), default=0.0)
+    warned = sorted({w for r in rows.values() for w in r["warnings"]})
     summary = (f"agreement with Table 7: {agreement:.3f} ({sum(agrees(r) for r in listed)}/"
                f"{len(listed)} objects); {referee.simulated} grasps simulated in "
-               f"{time.perf_counter() - start:.1f} s")
+               f"{time.perf_counter() - start:.1f} s; deepest contact {deepest:.2f} mm; "
+               f"MuJoCo warnings: {', '.join(warned) or 'none'}")
     out = sys.stderr if args.json == "-" else sys.stdout
     print(text, file=out)
     print(summary, file=out)
