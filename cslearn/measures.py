@@ -60,21 +60,33 @@ def get_measure(name: str) -> Measure:
 GAIN_EPS = 1e-9  # a feature must have I > 0 (beyond rounding) to be selected
 
 
-def choose(gain: np.ndarray, cost: np.ndarray, measure: Measure) -> int | None:
+TIE_TOLERANCE = 0.1
+
+
+def choose(gain: np.ndarray, cost: np.ndarray, measure: Measure,
+           tolerance: float = TIE_TOLERANCE, preferred: int | None = None) -> int | None:
     """Position of the best feature, or None when no feature has I > 0.
 
-    Ties on the score go to the larger gain, then to the earlier feature (the order the
-    features were declared in), so runs are deterministic.
+    Scores within ``tolerance`` (relative) of the best are ties. A tie goes to
+    ``preferred`` (the feature this node tested before) when it is among them, else to the
+    feature declared first. Why: with partial examples the gains of near-equivalent
+    features (B, C, D of the synthetic concept at equal costs) drift with the very
+    measurements the tree makes, and a strict argmax lets the root swap between them for
+    ever, so the tree never converges; a test is replaced only when another is clearly
+    better. Among features of infinite score (already paid for: cost 0) the gain decides,
+    with the same tolerance.
     """
     ok = gain > GAIN_EPS
     if not ok.any():
         return None
     score = np.where(ok, measure(gain, cost), -np.inf)
     top = score.max()
-    if np.isfinite(top):
-        tied = ok & (score >= top - 1e-12 * max(1.0, abs(top)))
+    if np.isinf(top):
+        tied = ok & np.isinf(score)
+        g = np.where(tied, gain, -np.inf)
+        tied &= g >= g.max() * (1.0 - tolerance) - 1e-12
     else:
-        tied = ok & (score == top)
-    g = np.where(tied, gain, -np.inf)
-    best_gain = g.max()
-    return int(np.flatnonzero(tied & (g >= best_gain - 1e-12))[0])
+        tied = ok & (score >= top * (1.0 - tolerance) - 1e-12 * max(1.0, abs(top)))
+    if preferred is not None and 0 <= preferred < tied.size and tied[preferred]:
+        return int(preferred)
+    return int(np.flatnonzero(tied)[0])

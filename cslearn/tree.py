@@ -32,7 +32,7 @@ import numpy as np
 
 from .features import Value
 from .library import UNKNOWN, UNSEEN, Library, majority
-from .measures import Measure, choose
+from .measures import TIE_TOLERANCE, Measure, choose
 
 CostFn = Callable[[str], float]
 
@@ -102,15 +102,24 @@ def node_step(
     candidates: np.ndarray,
     measure: Measure,
     costs: np.ndarray,
+    tolerance: float = TIE_TOLERANCE,
+    preferred: int | None = None,
 ) -> Step:
-    """Leaf or test at a node (Table 2: predict when one class or no feature with I > 0)."""
+    """Leaf or test at a node (Table 2: predict when one class or no feature with I > 0).
+
+    ``preferred`` is the column this node tested before (it wins ties, see ``choose``).
+    """
     if idx.size == 0:
         return Step(None, None)
     labels = library.labels[idx]
     if (labels == labels[0]).all() or candidates.size == 0:
         return Step(majority(library, idx), None)
     g = gains(library, idx, candidates)
-    pos = choose(g, costs, measure)
+    pref = None
+    if preferred is not None:
+        hit = np.flatnonzero(candidates == preferred)
+        pref = int(hit[0]) if hit.size else None
+    pos = choose(g, costs, measure, tolerance, pref)
     if pos is None:
         return Step(majority(library, idx), None)
     return Step(None, int(candidates[pos]))
@@ -178,6 +187,8 @@ def build_tree(
     cost_fn: CostFn | None = None,
     idx: np.ndarray | None = None,
     candidates: Sequence[str] | None = None,
+    tolerance: float = TIE_TOLERANCE,
+    memory: dict | None = None,
 ) -> Node:
     """Build the whole tree from ``library`` (ID3 style, with any selection measure).
 
@@ -187,6 +198,10 @@ def build_tree(
         cost_fn: feature name -> cost used by the measure (default: each feature's base cost).
         idx: the examples to use (default: all); e.g. without the classes that failed.
         candidates: the features that may be tested (default: all).
+        tolerance: relative score tolerance for ties (see :func:`cslearn.measures.choose`).
+        memory: path -> tested column, the tests chosen before at each node (read: they
+            win ties; written: this build's tests). Paths are tuples of (column, branch
+            code). None: no memory.
     """
     if cost_fn is None:
         costs = np.array([f.cost for f in library.features], float)
@@ -198,14 +213,17 @@ def build_tree(
         cand = np.arange(len(library.features))
     else:
         cand = np.array([library.index[c] for c in candidates], dtype=np.int64)
-    return _build(library, np.asarray(idx), cand, measure, costs)
+    return _build(library, np.asarray(idx), cand, measure, costs, tolerance, memory, ())
 
 
-def _build(library, idx, cand, measure, costs) -> Node:
-    step = node_step(library, idx, cand, measure, costs[cand])
+def _build(library, idx, cand, measure, costs, tol, memory, path) -> Node:
+    preferred = memory.get(path) if memory is not None else None
+    step = node_step(library, idx, cand, measure, costs[cand], tol, preferred)
     if step.feature is None:
         return Node(label=step.label, size=int(idx.size))
     col = step.feature
+    if memory is not None:
+        memory[path] = col
     node = Node(label=majority(library, idx), feature=library.features[col].name, size=int(idx.size))
     rest = cand[cand != col]
     codes = library.codes[idx, col]
@@ -213,7 +231,9 @@ def _build(library, idx, cand, measure, costs) -> Node:
         child = idx[codes == code]
         rep_row = child.min()
         rep = library.examples[rep_row].values[node.feature]
-        node.branches[int(code)] = (rep, _build(library, child, rest, measure, costs))
+        node.branches[int(code)] = (
+            rep, _build(library, child, rest, measure, costs, tol, memory, path + ((col, int(code)),))
+        )
     unknown = idx[codes == UNKNOWN]
     if unknown.size:
         node.unknown = Node(label=majority(library, unknown), size=int(unknown.size))
@@ -290,8 +310,6 @@ def _child(node: Node, library: Library, name: str, value: Value | None, fallbac
         reps = list(node.branches.values())
         best = min(reps, key=lambda rc: abs(float(rc[0]) - float(value)))
         return best[1]
-    if code != UNSEEN and code >= 0:
-        pass  # a known value no example at this node has: same as unseen here
     if node.unknown is not None:
         return node.unknown
     return Node(label=node.label)

@@ -60,6 +60,9 @@ class CSID3(Learner):
         self.c = float(c)
         self.fallback = fallback
         self._tree_cache: tuple[int, Node] | None = None
+        # path -> column tested there last time; a test is kept unless another is clearly
+        # better (see cslearn.measures.choose), so the tree can converge.
+        self.memory: dict[tuple, int] = {}
 
     # ---- the five functions -----------------------------------------------------------------
     def start(self, state: ObjectState) -> None:
@@ -75,6 +78,7 @@ class CSID3(Learner):
                 cand=np.arange(len(self.features)),
                 leaf=False,
                 step=None,
+                path=(),
             )
         return notes
 
@@ -83,7 +87,12 @@ class CSID3(Learner):
             return majority(self.library, node["idx"])
         cand = node["cand"]
         costs = np.array([state.cost(self.features[j].name) for j in cand], float)
-        step = node_step(self.library, node["idx"], cand, self.measure, costs, self.tie_tolerance)
+        # After a failure the library differs (classes excluded): no memory of tests there.
+        memory = self.memory if not state.excluded else {}
+        step = node_step(self.library, node["idx"], cand, self.measure, costs,
+                         self.tie_tolerance, memory.get(node["path"]))
+        if step.feature is not None and not state.excluded:
+            self.memory[node["path"]] = step.feature
         node["step"] = step
         return step.label if step.feature is None else None
 
@@ -96,8 +105,11 @@ class CSID3(Learner):
     def measured(self, state: ObjectState, feature: str) -> None:
         node = state.notes
         col = self.library.index[feature]
-        went = follow(self.library, node["idx"], col, state.values.get(feature), self.fallback)
-        node.update(idx=went.idx, cand=node["cand"][node["cand"] != col], leaf=went.leaf, step=None)
+        value = state.values.get(feature)
+        went = follow(self.library, node["idx"], col, value, self.fallback)
+        code = self.library.code_of(col, value)
+        node.update(idx=went.idx, cand=node["cand"][node["cand"] != col], leaf=went.leaf,
+                    step=None, path=node["path"] + ((col, int(code)),))
 
     def discriminate(self, state: ObjectState, error: bool) -> str | None:
         if np.isinf(self.c):
@@ -133,5 +145,6 @@ class CSID3(Learner):
     def tree(self) -> Node:
         """The full tree this learner would build from its library (base feature costs)."""
         if self._tree_cache is None or self._tree_cache[0] != self.library.version:
-            self._tree_cache = (self.library.version, build_tree(self.library, self.measure, tolerance=self.tie_tolerance))
+            self._tree_cache = (self.library.version, build_tree(
+                self.library, self.measure, tolerance=self.tie_tolerance, memory=self.memory))
         return self._tree_cache[1]

@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from ..features import Feature
+from ..measures import TIE_TOLERANCE
 from .cs_id3 import CSID3
 
 
@@ -19,7 +20,9 @@ class ID3(CSID3):
     """ID3: ``measure="i"``, ``c=inf``; the same options as CS-ID3 otherwise."""
 
     name = "id3"
-    PARAMS = ("fallback",)
+    PARAMS = ("fallback", "tie_tolerance")
 
-    def __init__(self, features: Sequence[Feature], fallback: str = "unknown"):
-        super().__init__(features, measure="i", c=float("inf"), fallback=fallback)
+    def __init__(self, features: Sequence[Feature], fallback: str = "unknown",
+                 tie_tolerance: float = TIE_TOLERANCE):
+        super().__init__(features, measure="i", c=float("inf"), fallback=fallback,
+                         tie_tolerance=tie_tolerance)

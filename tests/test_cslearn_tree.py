@@ -1,0 +1,78 @@
+"""Information gain over partial examples, selection measures, full trees and their costs."""
+
+import numpy as np
+import pytest
+
+from cslearn.errors import UnknownNameError
+from cslearn.features import Feature, Kind
+from cslearn.library import Example, Library
+from cslearn.measures import choose, get_measure, information, nunez, tan
+from cslearn.probe import TableProbe
+from cslearn.tree import build_tree, classify, gains, signature, tree_cost
+
+F = [Feature("Depth", Kind.NUMERIC, 100, error=0.5, high=10),
+     Feature("Width", Kind.NUMERIC, 200, error=0.5, high=10),
+     Feature("Height", Kind.NUMERIC, 300, error=0.5, high=10)]
+
+
+def test_unknown_values_carry_no_information():
+    lib = Library(F, [Example({}, "BC"), Example({"Depth": 2}, "SC")])
+    g = gains(lib, np.arange(2), np.arange(3))
+    # I = H(S) - p_2 H(S_2) - p_unknown H(S) = 1 - 0 - 0.5
+    assert g[0] == pytest.approx(0.5)
+    assert g[1] == 0 and g[2] == 0
+
+
+def test_a_feature_that_does_not_separate_its_known_examples_scores_below_zero():
+    lib = Library(F, [Example({"Depth": 2}, "SC"), Example({"Depth": 2, "Width": 2}, "BC"),
+                      Example({"Depth": 2, "Width": 2, "Height": 4}, "SC")])
+    g = gains(lib, np.arange(3), np.arange(3))
+    assert g[1] < 0 < g[2]  # Width "non-discriminatory", Height informative
+
+
+def test_measures_and_tie_breaks():
+    gain = np.array([0.5, 0.5, 0.1])
+    cost = np.array([10.0, 10.0, 1.0])
+    assert choose(gain, cost, tan) == 0  # equal score: earlier feature
+    assert choose(gain, cost, information) == 0
+    assert choose(np.array([0.1, 0.5]), np.array([0.0, 1.0]), tan) == 0  # known (cost 0) first
+    assert choose(np.array([0.0, -0.1]), np.array([1.0, 1.0]), tan) is None
+    assert nunez(np.array([1.0]), np.array([1.0]))[0] == pytest.approx(0.5)
+    with pytest.raises(UnknownNameError, match="i2/c"):
+        get_measure("gini")
+
+
+def boolean_domain():
+    """Class = c1 and c2; the dear feature repeats the class (ID3's favourite)."""
+    feats = [Feature("c1", Kind.BOOLEAN, 1.0), Feature("c2", Kind.BOOLEAN, 1.0),
+             Feature("dear", Kind.BOOLEAN, 50.0)]
+    rows = []
+    for c1 in (False, True):
+        for c2 in (False, True):
+            rows.append(({"c1": c1, "c2": c2, "dear": c1 and c2}, "p" if (c1 and c2) else "n"))
+    return feats, rows
+
+
+def test_cost_sensitive_tree_is_cheaper_than_information_only_tree():
+    feats, rows = boolean_domain()
+    lib = Library(feats, [Example(v, c) for v, c in rows])
+    cs_tree = build_tree(lib, get_measure("i2/c"))
+    id3_tree = build_tree(lib, get_measure("i"))
+    assert cs_tree.feature == "c1" and id3_tree.feature == "dear"
+
+    def probes():
+        return [TableProbe(feats, v, c, ["n", "p"]) for v, c in rows]
+
+    for tree in (cs_tree, id3_tree):
+        assert [classify(tree, lib, p)[0] for p in probes()] == [c for _, c in rows]
+    assert tree_cost(cs_tree, lib, probes()) == pytest.approx(1.5)
+    assert tree_cost(id3_tree, lib, probes()) == pytest.approx(50)
+
+
+def test_signature_is_canonical_and_sees_changes():
+    feats, rows = boolean_domain()
+    a = Library(feats, [Example(v, c) for v, c in rows])
+    b = Library(feats, [Example(v, c) for v, c in reversed(rows)])
+    assert signature(build_tree(a, tan)) == signature(build_tree(b, tan))
+    a.add(Example({"c1": True, "c2": False, "dear": True}, "p"))
+    assert signature(build_tree(a, tan)) != signature(build_tree(b, tan))
