@@ -75,6 +75,21 @@ class ObjectKnowledge:
         return float(np.interp(float(theta_deg) % 360.0, self.support_deg, self.support_m,
                                period=360.0))
 
+    def to_json(self) -> dict:
+        """A JSON-ready copy (process pools and Ray ship it as such)."""
+        return {"slug": self.slug, "center": list(self.center), "axis_deg": self.axis_deg,
+                "support_deg": self.support_deg.tolist(), "support_m": self.support_m.tolist(),
+                "sensed": self.sensed,
+                "grasps": [[p, t, g.success, g.cause] for (p, t), g in self.grasps.items()]}
+
+    @classmethod
+    def from_json(cls, d: dict) -> "ObjectKnowledge":
+        return cls(slug=d["slug"], center=tuple(d["center"]), axis_deg=float(d["axis_deg"]),
+                   support_deg=np.asarray(d["support_deg"], float),
+                   support_m=np.asarray(d["support_m"], float),
+                   sensed={k: dict(v) for k, v in d["sensed"].items()},
+                   grasps={(p, int(t)): GraspRecord(bool(ok), str(c)) for p, t, ok, c in d["grasps"]})
+
     def no_grab_correct(self) -> bool | None:
         """True when no grasp works; None until every grasp has been simulated."""
         if any(g.success for g in self.grasps.values()):
@@ -119,6 +134,11 @@ class RobotEnvironment:
         self._worlds: dict[str, object] = {}
         self._sightings: dict[str, object] = {}
         self._referee = None
+        self.frames = None
+        if observer is not None:
+            from .scene_meshes import FrameEmitter
+
+            self.frames = FrameEmitter(observer)
         self.clock = 0.0  # the run's simulated time (s): every charged second advances it
         self.timing = {"physics": 0.0, "raycast": 0.0}
 
@@ -161,26 +181,25 @@ class RobotEnvironment:
         return self._referee
 
     # ------------------------------------------------------------------ physics
-    def sense(self, slug: str, group: str, rng: np.random.Generator) -> dict:
-        """Run procedure instance ``group`` on ``slug``; noise-free results are memoised."""
+    def sense(self, slug: str, group: str, rng: np.random.Generator,
+              want_pings: bool = False) -> tuple[dict, list]:
+        """Run procedure instance ``group`` on ``slug``: (values, pings).
+
+        Noise-free values are memoised; asking for the pings (a recording) runs the
+        procedure again, which gives the same values (the sonar is deterministic then).
+        """
         k = self.known(slug)
-        if not self.noise and group in k.sensed:
-            return k.sensed[group]
+        if not self.noise and group in k.sensed and not want_pings:
+            return k.sensed[group], []
         from hero_sim.senses import procedures
 
         world = self.world(slug)
         result = procedures.run_procedure(world, group, self.sighting(slug), rng=rng,
                                           noise=self.noise)
-        if self.observer is not None:
-            for p in result.pings:
-                self.observer(ev.PingRecord(
-                    sim_time=self.clock, procedure=group, origin=np.asarray(p.origin),
-                    directions=np.asarray(p.directions), distances=np.asarray(p.distances),
-                    echo_range=p.range))
         values = dict(result.values)
         if not self.noise:
-            k.sensed[group] = values
-        return values
+            k.sensed.setdefault(group, values)
+        return values, list(result.pings)
 
     def grasp(self, slug: str, procedure: str, theta: int) -> GraspRecord:
         """The outcome of ``procedure`` from ``theta`` on ``slug`` (simulated once)."""
@@ -234,6 +253,7 @@ class RobotProbe:
         self.moves: list[dict] = []
         self.procedures: list[str] = []
         self.grasp_log: list[dict] = []
+        self.attempts_made = 0
 
     @property
     def features(self) -> Sequence[Feature]:
@@ -260,6 +280,8 @@ class RobotProbe:
             if self.env.observer is not None:
                 self.env.observer(ev.Moved(sim_time=self.env.clock, from_pose=self.pose,
                                            to_pose=target, seconds=seconds, label=label))
+                self.env.frames.move(self.env.world(self.name), self.pose, target,
+                                     self.env.clock, seconds)
             self.env.clock += seconds
         self.pose, self.position = target, label
         return seconds
@@ -283,16 +305,37 @@ class RobotProbe:
             return Measurement(values={}, cost=0.0)
         target, label = self._sensing_target(f)
         move = self._move(target, label)
-        values = self.env.sense(self.name, group, self.rng)
+        observer = self.env.observer
+        values, pings = self.env.sense(self.name, group, self.rng, want_pings=observer is not None)
         self._paid.add(group)
         self.procedures.append(group)
+        if observer is not None:
+            self._emit_sensing(group, pings, values, feature, float(f.cost) + move)
         self.env.clock += float(f.cost)
         return Measurement(values=values, cost=float(f.cost) + move,
                            details={"procedure": group, "move_seconds": move})
 
+    def _emit_sensing(self, group, pings, values, feature, cost) -> None:
+        """Pings, the sonar's motion and the measurement, for a recording."""
+        t0, seconds = self.env.clock, float(self._by_name[feature].cost)
+        n = max(1, len(pings))
+        for k, p in enumerate(pings):
+            self.env.observer(ev.PingRecord(
+                sim_time=t0 + seconds * (k + 1) / n, procedure=group,
+                origin=np.asarray(p.origin), directions=np.asarray(p.directions),
+                distances=np.asarray(p.distances), echo_range=p.range))
+        self.env.frames.pings(self.env.world(self.name), pings, t0, seconds)
+        self.env.observer(ev.Measured(
+            sim_time=t0 + seconds, feature=feature, value=values.get(feature), cost=cost,
+            revealed={k: v for k, v in values.items() if k != feature}))
+
     def attempt(self, label: str) -> Attempt:
         procedure, theta = parse_grasp_label(label)
         charge = self.env.grasp_costs != "ignore"
+        self.attempts_made += 1
+        if self.env.observer is not None:
+            self.env.observer(ev.Predicted(sim_time=self.env.clock, label=label,
+                                           attempt_number=self.attempts_made))
         if procedure == NO_GRAB:
             ok = all(not self.env.grasp(self.name, p, t).success
                      for p in GRASP_PROCEDURES for t in APPROACHES)

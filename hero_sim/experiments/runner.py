@@ -53,6 +53,7 @@ class RunSpec:
     start: tuple[float, float]
     seed: int
     with_trace: bool = False
+    run_number: int = 0
     record_path: str | None = None
     knowledge: Mapping[str, ObjectKnowledge] = field(default_factory=dict, compare=False)
 
@@ -79,7 +80,7 @@ def plan_runs(scenario: RobotScenario, learners: Sequence[str], seed: int,
                 specs.append(RunSpec(
                     key=f"{name}/order{o}/start{s}", scenario=scenario, learner=name,
                     order_index=o, start_index=s, start=start, seed=seed, with_trace=first,
-                    knowledge=dict(knowledge or {}),
+                    run_number=len(specs), knowledge=dict(knowledge or {}),
                 ))
                 first = False
     return specs
@@ -100,15 +101,22 @@ class PrepareSpec:
     slug: str
 
 
-def prepare_object(spec: PrepareSpec) -> ObjectKnowledge:
-    """Simulate what every run will need of one object (see the module doc)."""
+def prepare_object(spec: PrepareSpec) -> dict:
+    """Simulate what every run will need of one object (see the module doc); JSON-ready."""
     env = environment(spec.scenario)
-    return env.fill(spec.slug, sensing=not spec.scenario.noise, grasping=True)
+    return env.fill(spec.slug, sensing=not spec.scenario.noise, grasping=True).to_json()
 
 
-def prepare_knowledge(scenario: RobotScenario, map_fn: Callable = map) -> dict[str, ObjectKnowledge]:
-    specs = [PrepareSpec(key=slug, scenario=scenario, slug=slug) for slug in scenario.objects()]
-    return {s.slug: k for s, k in zip(specs, map_fn(prepare_object, specs))}
+def prepare_knowledge(scenario: RobotScenario, executor=None, progress: bool = False
+                      ) -> dict[str, ObjectKnowledge]:
+    """:func:`prepare_object` for every object of the scenario, on ``executor``."""
+    from .sweep import SerialExecutor, run_sweep
+
+    specs = [PrepareSpec(key=f"prepare/{slug}", scenario=scenario, slug=slug)
+             for slug in scenario.objects()]
+    done = run_sweep(specs, prepare_object, executor or SerialExecutor(), None,
+                     progress=progress, sweep={"scenario": scenario.name, "phase": "prepare"})
+    return {s.slug: ObjectKnowledge.from_json(d) for s, d in zip(specs, done)}
 
 
 # ------------------------------------------------------------------ one run
@@ -126,13 +134,25 @@ def _robot_trace(records, probes: dict[int, RobotProbe]) -> list[dict]:
 
 
 def execute_run(spec: RunSpec, observer: ev.Observer | None = None) -> dict:
-    """Run one learner over one object order from one start pose (see the module doc)."""
+    """Run one learner over one object order from one start pose (see the module doc).
+
+    With ``spec.record_path`` the run is recorded to Rerun (an observer of its events);
+    ``observer`` receives the events too.
+    """
     sc = spec.scenario
     t0 = time.perf_counter()
-    env = environment(sc, knowledge={k: v for k, v in spec.knowledge.items()}, observer=observer)
+    recorder = None
+    if spec.record_path:
+        from .recording import RerunRecorder
+
+        recorder = RerunRecorder(spec.record_path, sc.name, spec.seed, run_index=spec.run_number)
+    obs = _tee(observer, recorder)
+    env = environment(sc, knowledge={k: v for k, v in spec.knowledge.items()}, observer=obs)
     learner = make_learner(spec.learner, env.features, **learner_params(sc, spec.learner))
     order = object_order(sc, spec.seed, spec.order_index)
     probes: dict[int, RobotProbe] = {}
+    if obs is not None:
+        _announce_run(obs, env, spec, order)
 
     def probe(i: int) -> RobotProbe:
         slug = order[i % len(order)]
@@ -140,22 +160,101 @@ def execute_run(spec: RunSpec, observer: ev.Observer | None = None) -> dict:
         p = RobotProbe(env, slug, spec.start, rng)
         if spec.with_trace:
             probes[i + 1] = p
-        if observer is not None:
-            observer(ev.ObjectStarted(index=i, slug=slug, sim_time=env.clock, cost_so_far=0.0))
+        if obs is not None:
+            _announce_object(obs, env, learner, p, i)
         return p
 
-    result = run_sequence(learner, probe, window=sc.window, max_objects=sc.max_objects)
-    out: dict = {"key": spec.key, "learner": spec.learner, "order": spec.order_index,
-                 "start": list(spec.start), "metrics": result.metrics(),
-                 "objects_seen": len(result.records), "prefix": result.prefix}
-    if spec.with_trace:
-        out["trace"] = _robot_trace(result.records, probes)
-    if sc.test:
-        out["test"] = _test_phase(spec, env, learner)
-    if sc.compare_trees and spec.learner in ("cs-id3", "id3"):
-        out["trees"] = compare_trees(spec, env, learner)
+    errors = 0
+
+    def finished(rec) -> None:
+        nonlocal errors
+        errors += rec.error
+        if obs is not None:
+            obs(ev.ObjectFinished(index=rec.index - 1, slug=rec.name, sim_time=env.clock,
+                                  correct=not rec.error, cost=rec.cost,
+                                  cumulative_errors=errors, library_size=rec.library_size))
+
+    try:
+        result = run_sequence(learner, probe, window=sc.window, max_objects=sc.max_objects,
+                              on_object=finished)
+        out: dict = {"key": spec.key, "learner": spec.learner, "order": spec.order_index,
+                     "start": list(spec.start), "metrics": result.metrics(),
+                     "objects": len(result.records), "prefix": result.prefix}
+        if spec.with_trace:
+            out["trace"] = _robot_trace(result.records, probes)
+        if sc.test:
+            out["test"] = _test_phase(spec, env, learner)
+        if sc.compare_trees and spec.learner in ("cs-id3", "id3"):
+            out["trees"] = compare_trees(spec, env, learner)
+        if obs is not None:
+            obs(ev.RunFinished(learner=spec.learner, run_index=spec.run_number,
+                               converged=result.converged, summary=result.metrics()))
+    finally:
+        if recorder is not None:
+            recorder.close()
     out["wall_seconds"] = time.perf_counter() - t0
+    if spec.record_path:
+        out["recording"] = spec.record_path
     return out
+
+
+def _tee(*observers):
+    live = [o for o in observers if o is not None]
+    if not live:
+        return None
+    if len(live) == 1:
+        return live[0]
+    return lambda event: [o(event) for o in live]
+
+
+def _announce_run(obs, env: RobotEnvironment, spec: RunSpec, order: list[str]) -> None:
+    from .scene_meshes import body_names, visual_meshes
+
+    world = env.world(order[0])
+    ids = env.frames.ids(world)
+    obs(ev.RunStarted(scenario=spec.scenario.name, learner=spec.learner,
+                      run_index=spec.run_number, seed=spec.seed, objects=list(order),
+                      body_names=body_names(world.model, ids),
+                      meshes=visual_meshes(world.model)))
+
+
+def _announce_object(obs, env: RobotEnvironment, learner, p: RobotProbe, i: int) -> None:
+    """The object's mesh, what vision saw, the robot at its start, the tree in use."""
+    from .scene_meshes import object_mesh
+    from .tree_view import snapshot
+
+    world = env.world(p.name)
+    obs(ev.ObjectStarted(index=i, slug=p.name, sim_time=env.clock, cost_so_far=env.clock,
+                         meshes=object_mesh(world.model)))
+    s = env.sighting(p.name)
+    room = s.room
+    if room is not None:
+        ny, nx = room.heights.shape
+        half = room.pitch / 2
+        obs(ev.VisionImage(sim_time=env.clock, image=room.heights[::-1].copy(),
+                           extent=(room.x0 - half, room.x0 + (nx - 1) * room.pitch + half,
+                                   room.y0 - half, room.y0 + (ny - 1) * room.pitch + half),
+                           center=tuple(s.center), axis_deg=float(s.axis_deg)))
+    world.robot.set_base_pose(*p.pose)
+    env.frames.frame(world, env.clock)
+    tree = None
+    if hasattr(learner, "tree") and len(learner.library):
+        from cslearn.tree import build_tree
+
+        tree = build_tree(learner.library, learner.measure, cost_fn=p.cost)
+    from hero_sim.hands import motion
+
+    def move_seconds(a, b):
+        start = p.pose if a is None else motion.base_pose_for(p.k, *a)
+        end = motion.base_pose_for(p.k, *b)
+        if np.allclose(start, end, atol=1e-9):
+            return 0.0
+        return float(motion.move_cost(start, end, motion.obstacle_of(p.k)).seconds)
+
+    title = (f"{learner.name}: tree from {len(learner.library)} saved descriptions, "
+             f"robot at {p.position}") if tree is not None else \
+        f"{learner.name}: {len(learner.library)} saved examples (no tree)"
+    obs(snapshot(tree, {f.name: f for f in env.features}, i, move_seconds, title))
 
 
 def _test_phase(spec: RunSpec, env: RobotEnvironment, learner) -> dict:
@@ -261,10 +360,7 @@ def run_robot(scenario: RobotScenario, learners: Sequence[str], seed: int, *,
 
     t0 = time.perf_counter()
     executor = executor or SerialExecutor()
-    pre = [PrepareSpec(key=f"prepare/{slug}", scenario=scenario, slug=slug)
-           for slug in scenario.objects()]
-    prepared = list(_executor_map(executor, prepare_object, pre))
-    knowledge = {s.slug: k for s, k in zip(pre, prepared)}
+    knowledge = prepare_knowledge(scenario, executor, progress)
     t_prepare = time.perf_counter() - t0
 
     specs = plan_runs(scenario, learners, seed, knowledge)
@@ -288,20 +384,6 @@ def run_robot(scenario: RobotScenario, learners: Sequence[str], seed: int, *,
         for start in scenario.start_poses]))
     extra["wall_seconds"] = {"prepare": t_prepare, "total": time.perf_counter() - t0}
     return res.document(scenario.name, "robot", seed, blocks, **extra)
-
-
-def _executor_map(executor, fn, specs):
-    """Map ``fn`` over ``specs`` on the sweep executor, results in spec order."""
-    from .sweep import SerialExecutor, _Failure, _raise_failure
-
-    if isinstance(executor, SerialExecutor) or not specs:
-        return [fn(s) for s in specs]
-    out = [None] * len(specs)
-    for i, (_, result) in executor.run(fn, specs, lambda *a, **k: None):
-        if isinstance(result, _Failure):
-            raise _raise_failure(result)
-        out[i] = result
-    return out
 
 
 # ------------------------------------------------------------------ the command line
