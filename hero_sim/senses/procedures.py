@@ -251,12 +251,22 @@ class _Sonar:
         self.rng, self.noise, self.beam = rng, noise, beam
         self.pings: list[Ping] = []
         self.commanded: list[np.ndarray] = []
+        self.hold: np.ndarray | None = None  # the arm's error while it holds one place
+
+    def _jitter(self) -> np.ndarray:
+        return self.beam.position_jitter_in * INCH * self.rng.standard_normal(3)
+
+    def hold_position(self) -> None:
+        """From now on the arm stays put (sweeps turn the wrist): one positioning error."""
+        self.hold = self._jitter() if self.noise else np.zeros(3)
 
     def ping(self, origin, direction, heading: float | None = None, side=None) -> Ping:
         origin = np.asarray(origin, dtype=float)
         target = origin
-        if self.noise and self.beam.position_jitter_in > 0:
-            target = origin + self.beam.position_jitter_in * INCH * self.rng.standard_normal(3)
+        if self.hold is not None:
+            target = origin + self.hold
+        elif self.noise and self.beam.position_jitter_in > 0:
+            target = origin + self._jitter()  # every scan step is a new arm position
         if self.robot is not None:
             pose = self.robot.pose_sonar(target, direction, heading)
             o, d = pose.origin, pose.direction
@@ -268,25 +278,71 @@ class _Sonar:
         return p
 
 
-def _sweep(s: _Sonar, make_dir: Callable[[float], np.ndarray], origin, angles_pos, angles_neg,
-           is_object: Callable[[Ping, float], bool], step: float, heading=None) -> float:
-    """Run a sweep outward from its start on both sides; return its angular extent."""
+def _merged_runs(on: Sequence[bool], max_gap: int) -> list[tuple[int, int]]:
+    """(first, last) index of each run of ``on``, runs closer than ``max_gap`` merged."""
+    runs: list[list[int]] = []
+    for i, v in enumerate(on):
+        if not v:
+            continue
+        if runs and i - runs[-1][1] <= max_gap:
+            runs[-1][1] = i
+        else:
+            runs.append([i, i])
+    return [(r[0], r[1]) for r in runs]
+
+
+def _sweep(s: _Sonar, make_dir: Callable[[float], np.ndarray], origin, sides: Sequence[Sequence[float]],
+           is_object: Callable[[Ping, float], bool], step: float, heading=None, early_stop: bool = True) -> float:
+    """Run a sweep and return the angular extent of the object's echoes.
+
+    Each side of the sweep is a list of angles going outward from the start. Pings whose
+    echoes are the object's form runs; runs less than ``GAP_DEG`` apart are one (a lost
+    ping inside the object does not split it). With ``early_stop`` a side ends once a run
+    has been followed by ``GAP_DEG`` without the object, and the run through (or nearest
+    to) the start is the object; otherwise the whole side is swept and the longest run
+    is the object.
+    """
+    s.hold_position()
     gap = max(2, int(math.ceil(GAP_DEG / step)))
-    hits: list[float] = []
-    for angles in (angles_pos, angles_neg):
-        off = 0
-        for a in angles:
+    angles: list[float] = []
+    on: list[bool] = []
+    for side in sides:
+        seen, off = False, 0
+        for a in side:
             p = s.ping(origin, make_dir(a), heading)
-            if is_object(p, a):
-                hits.append(a)
-                off = 0
-            elif hits:
+            v = is_object(p, a)
+            angles.append(float(a))
+            on.append(v)
+            if v:
+                seen, off = True, 0
+            elif seen and early_stop:
                 off += 1
                 if off >= gap:
                     break
-    if not hits:
+    s.hold = None
+    order = np.argsort(angles, kind="stable")
+    ang = np.asarray(angles)[order]
+    flags = np.asarray(on)[order]
+    runs = _merged_runs(flags, gap)
+    if not runs:
         return 0.0
-    return float(max(hits) - min(hits) + step)
+    if early_stop:
+        start = float(np.argmin(np.abs(ang)))
+        first, last = min(runs, key=lambda r: 0 if r[0] <= start <= r[1] else min(abs(r[0] - start),
+                                                                                  abs(r[1] - start)))
+    else:
+        first, last = max(runs, key=lambda r: (ang[r[1]] - ang[r[0]], -r[0]))
+    return float(ang[last] - ang[first] + step)
+
+
+def _main_extent(on: np.ndarray, min_run: int = 2) -> tuple[int, int] | None:
+    """First and last index of the object in a scan line: from the first run of at least
+    ``min_run`` echoing pings to the last one (what lies between, holes included, is the
+    object). A lone echo beyond the ends -- a beam that jittered wide -- is not."""
+    runs = [r for r in _merged_runs(on, 1) if r[1] - r[0] + 1 >= min_run]
+    if not runs:
+        return None
+    return runs[0][0], runs[-1][1]
 
 
 def _geometry(sighting, distance_in: float, theta_deg: float):
@@ -312,8 +368,8 @@ def _h_sweep(s: _Sonar, sighting, d: float, theta: float, step: float) -> float:
         return np.array([math.cos(y), math.sin(y), 0.0])
 
     angles = _steps(MAX_SWEEP_DEG, step)
-    return _sweep(s, make_dir, origin, angles, -angles[1:], lambda p, a: p.range is not None and p.range < gate,
-                  step)
+    return _sweep(s, make_dir, origin, [angles, -angles[1:]],
+                  lambda p, a: p.range is not None and p.range < gate, step)
 
 
 def _v_sweep(s: _Sonar, sighting, d: float, theta: float, step: float) -> float:
@@ -327,7 +383,7 @@ def _v_sweep(s: _Sonar, sighting, d: float, theta: float, step: float) -> float:
     def is_object(p, a):
         return p.range is not None and p.range < gate / max(0.1, math.cos(math.radians(a)))
 
-    return _sweep(s, make_dir, origin, _steps(MAX_SWEEP_DEG, step), [], is_object, step)
+    return _sweep(s, make_dir, origin, [_steps(MAX_SWEEP_DEG, step)], is_object, step)
 
 
 def _s_sweep(s: _Sonar, sighting, d: float, theta: float, step: float) -> float:
@@ -335,9 +391,10 @@ def _s_sweep(s: _Sonar, sighting, d: float, theta: float, step: float) -> float:
     h = in_to_m(S_SWEEP_HEIGHT_IN)
     origin = np.array([spot[0], spot[1], h])
     heading = math.atan2(-u[1], -u[0])
-    # The robot's worst case for the floor: the steepest ray of a beam 2 sigma wide.
-    edge = math.radians(s.beam.half_angle_deg + 2 * s.beam.edge_jitter_deg)
-    margin = in_to_m(0.3)
+    # The robot's worst case for the floor: the steepest ray of a beam 3 sigma wide,
+    # and 0.5 in to spare for range noise.
+    edge = math.radians(s.beam.half_angle_deg + 3 * s.beam.edge_jitter_deg)
+    margin = in_to_m(0.5)
 
     def make_dir(a):  # a: degrees from straight down toward the object
         e = math.radians(a)
@@ -351,7 +408,7 @@ def _s_sweep(s: _Sonar, sighting, d: float, theta: float, step: float) -> float:
         return p.range < floor - margin
 
     angles = _steps(90.0 + S_SWEEP_LAST_DEG, step)
-    return _sweep(s, make_dir, origin, angles, [], is_object, step, heading)
+    return _sweep(s, make_dir, origin, [angles], is_object, step, heading, early_stop=False)
 
 
 def _dips(ranges: Sequence[float | None]) -> int:
@@ -368,11 +425,12 @@ def _dips(ranges: Sequence[float | None]) -> int:
 
 
 def _edge_corrected_extent(pos: np.ndarray, ranges: np.ndarray, beam: BeamModel) -> float:
-    """Extent (m) of object pings less the beam footprint at the edge pings' range."""
-    k0, k1 = 0, len(pos) - 1
-    r_edge = 0.5 * (ranges[k0] + ranges[k1])
-    footprint = 2.0 * r_edge * math.tan(math.radians(beam.half_angle_deg))
-    return max(0.0, float(pos[k1] - pos[k0]) + in_to_m(SCAN_STEP_IN) - footprint)
+    """Extent (m) between the first and last object ping, plus one step (each edge lies
+    somewhere between an echoing ping and the silent one before it), less the beam's
+    footprint ``2 r sin(half-angle)`` at the edge pings' mean range ``r``."""
+    r_edge = 0.5 * (ranges[0] + ranges[-1])
+    footprint = 2.0 * r_edge * math.sin(math.radians(beam.half_angle_deg))
+    return max(0.0, float(pos[-1] - pos[0]) + in_to_m(SCAN_STEP_IN) - footprint)
 
 
 def _h_scan(s: _Sonar, sighting, d: float, theta: float) -> tuple[float, bool]:
@@ -381,7 +439,8 @@ def _h_scan(s: _Sonar, sighting, d: float, theta: float) -> tuple[float, bool]:
     half = max(sighting.near_face(theta + 90.0), sighting.near_face(theta - 90.0)) + in_to_m(SCAN_MARGIN_IN)
     offsets = np.arange(-half, half + 1e-9, in_to_m(SCAN_STEP_IN))
     direction = np.array([-u[0], -u[1], 0.0])
-    width, dips = 0.0, 0
+    width = 0.0
+    row_dips: list[int] = []
     for row in range(MAX_ROWS):
         z = in_to_m(ROW_START_IN + row * ROW_STEP_IN)
         ranges = []
@@ -389,14 +448,17 @@ def _h_scan(s: _Sonar, sighting, d: float, theta: float) -> tuple[float, bool]:
             o = np.array([spot[0] + off * lateral[0], spot[1] + off * lateral[1], z])
             p = s.ping(o, direction)
             ranges.append(p.range if p.range is not None and p.range < gate else None)
-        on = np.array([r is not None for r in ranges])
-        if not on.any():
+        ext = _main_extent(np.array([r is not None for r in ranges]))
+        if ext is None:
             break
-        idx = np.nonzero(on)[0]
-        rr = np.array([ranges[i] for i in idx])
-        width = max(width, _edge_corrected_extent(offsets[idx], rr, s.beam))
-        dips = max(dips, _dips(ranges[idx[0] : idx[-1] + 1]))
-    return width / INCH, dips >= HOLE_MIN_PINGS
+        i0, i1 = ext
+        rr = np.array([ranges[i0], ranges[i1]])
+        width = max(width, _edge_corrected_extent(offsets[[i0, i1]], rr, s.beam))
+        row_dips.append(_dips(ranges[i0 : i1 + 1]))
+    # The top row that still echoes is not evidence of an opening: a beam just over an
+    # open cup's near rim looks down into it and sees its far inside wall.
+    hole = max(row_dips[:-1], default=0) >= HOLE_MIN_PINGS
+    return width / INCH, hole
 
 
 def _d_scan(s: _Sonar, sighting, d: float, theta: float) -> tuple[float, float, bool]:
@@ -436,15 +498,14 @@ def _d_scan(s: _Sonar, sighting, d: float, theta: float) -> tuple[float, float, 
                 p = s.ping(np.array([base[0] + a * u[0], base[1] + a * u[1], z]), down, heading, side)
                 ranges.append(p.range)
             heights = np.array([np.nan if r is None else z - r for r in ranges])
-            on = np.nan_to_num(heights, nan=-1.0) > in_to_m(FLOOR_GATE_IN)
-            if not on.any():
+            ext = _main_extent(np.nan_to_num(heights, nan=-1.0) > in_to_m(FLOOR_GATE_IN))
+            if ext is None:
                 break
-            idx = np.nonzero(on)[0]
-            rr = np.array([ranges[i] for i in idx])
-            depth = max(depth, _edge_corrected_extent(-pos[idx], rr, s.beam))
-            height = max(height, float(np.nanmax(heights[idx])))
+            i0, i1 = ext
+            depth = max(depth, _edge_corrected_extent(-pos[[i0, i1]], np.array([ranges[i0], ranges[i1]]), s.beam))
+            height = max(height, float(np.nanmax(heights[i0 : i1 + 1])))
             if abs(off) <= max(0.0, inner) + 1e-9:
-                dips = max(dips, _dips(ranges[idx[0] : idx[-1] + 1]))
+                dips = max(dips, _dips(ranges[i0 : i1 + 1]))
     return height / INCH, depth / INCH, dips >= HOLE_MIN_PINGS
 
 

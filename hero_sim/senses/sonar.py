@@ -61,8 +61,9 @@ class BeamModel:
             is quoted at +-1 % of reading; 0.5 % sigma).
         range_noise_in: constant part of the range error sigma (in).
         edge_jitter_deg: sigma of the per-ping jitter of the beam's half-angle.
-        position_jitter_in: sigma of the arm's per-ping positioning error of the sonar
-            origin, lateral to the beam (scans step the sonar in 0.3 in).
+        position_jitter_in: sigma (each axis) of the arm's positioning error of the sonar
+            origin: drawn for every step of a scan (each 0.3 in step is a new arm
+            position) and once per sweep (the wrist turns, the arm holds still).
         dropout: probability that a ping hears no echo at all.
     """
 
@@ -74,8 +75,8 @@ class BeamModel:
     max_range_in: float = 420.0
     range_noise_frac: float = 0.005
     range_noise_in: float = 0.04
-    edge_jitter_deg: float = 1.1
-    position_jitter_in: float = 0.1
+    edge_jitter_deg: float = 0.8
+    position_jitter_in: float = 0.05
     dropout: float = 0.005
 
     @property
