@@ -16,8 +16,7 @@ How each procedure derives its features (heights above the floor, in inches):
   row hear no object. A ping "hears the object" when its echo is nearer than the range
   gate (the far side of the silhouette plus 2 in). The feature is the angular extent of
   the run of object pings, ``(last - first) + step``: the object's angular width plus
-  the beam's systematic widening (about 2 half-angles for a straight edge, see
-  :func:`sweep_widening_deg`).
+  the beam's systematic widening (:data:`SWEEP_WIDENING_DEG`, two half-angles).
 * ``V-Sweep-1`` / ``-5`` -> ``Height-Degree-1`` / ``-5``: from the same spot, the beam
   tilts up from horizontal in 1 deg (5 deg) steps until ``GAP_DEG`` without the object;
   the feature is the elevation extent of the object pings (range gate divided by the
@@ -92,6 +91,13 @@ D_SCAN_MARGIN_IN = 2.0  # D-Scan: beyond the near and far faces
 FLOOR_GATE_IN = 0.3  # D-Scan: an echo this high above the floor is the object
 HOLE_DEPTH_IN = 1.0  # a dip this much deeper than both sides is an opening
 HOLE_MIN_PINGS = 2
+
+#: The sweeps' systematic widening: an edge is heard as soon as the beam's rim touches
+#: it, so a sweep reads the object's angular width plus two half-angles. Measured on
+#: the catalog's cans and boxes at 6, 16 and 24 in: +10.5 to +12.9 deg (1 deg sweeps,
+#: tests/test_procedures.py checks 16 in to +-2 deg). Upright cups read less, because a
+#: sweep 1 in above the floor sees their narrow base, not their rim.
+SWEEP_WIDENING_DEG = 2 * BEAM.half_angle_deg
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,112 @@
+"""The beam model on a throwaway scene: what it sees, its gates, its noise."""
+
+import dataclasses
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+import toy_scene
+from hero_sim.senses import sonar
+from hero_sim.units import in_to_m, m_to_in
+
+
+@pytest.fixture(scope="module")
+def box_world():
+    """A 4 x 4 x 4 in box at the origin; the stand-in robot stands at x = -1 m."""
+    return toy_scene.box(4, 4, 4)
+
+
+def quiet(model, data, origin, direction, **kw):
+    return sonar.ping(model, data, np.asarray(origin, float), np.asarray(direction, float), noise=False, **kw)
+
+
+def test_echo_is_the_nearest_return_and_ignores_the_robot(box_world):
+    m, d = box_world.model, box_world.data
+    # From behind the robot's box (group 2), through it, onto the object's face at x=-2 in.
+    p = quiet(m, d, [-1.5, 0.0, in_to_m(2)], [1, 0, 0])
+    assert p.range == pytest.approx(1.5 - in_to_m(2), abs=1e-6)
+    assert p.geom == mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "object_visual")
+    assert p.directions.shape == (sonar.BEAM.n_rays, 3) and p.echoes.any()
+
+
+def test_beam_widening_sees_an_edge_within_the_half_angle(box_world):
+    m, d = box_world.model, box_world.data
+    origin = np.array([-in_to_m(14.0), 0.0, in_to_m(2.0)])
+    edge = math.atan2(in_to_m(2.0), in_to_m(12.0))  # the box's side edge from the origin
+    half = math.radians(sonar.BEAM.half_angle_deg)
+
+    def aim(angle):
+        return [math.cos(angle), math.sin(angle), 0.0]
+
+    assert quiet(m, d, origin, aim(edge + 0.8 * half)).range is not None
+    assert quiet(m, d, origin, aim(edge + 1.2 * half)).range is None
+
+
+def test_incidence_cutoff_hides_the_floor_from_a_level_beam(box_world):
+    m, d = box_world.model, box_world.data
+    # Looking away from the box, 1 in above the floor: the cone grazes the floor.
+    assert quiet(m, d, [0.3, 0.0, in_to_m(1.0)], [1, 0, 0]).range is None
+    # Tilted well down, the floor is within the cutoff and echoes.
+    p = quiet(m, d, [0.3, 0.0, 0.2], [math.cos(1.0), 0.0, -math.sin(1.0)])
+    assert p.range is not None and p.range < 0.2 / math.sin(1.0)
+
+
+def test_minimum_range_blanks_near_echoes(box_world):
+    m, d = box_world.model, box_world.data
+    lim = sonar.BEAM.min_range_in
+    near = quiet(m, d, [-in_to_m(2 + lim - 1.0), 0, in_to_m(2)], [1, 0, 0])
+    far = quiet(m, d, [-in_to_m(2 + lim + 1.0), 0, in_to_m(2)], [1, 0, 0])
+    assert near.range is None
+    assert m_to_in(far.range) == pytest.approx(lim + 1.0, abs=1e-6)
+
+
+def test_one_multiray_call_per_ping(box_world, monkeypatch):
+    calls = {"multi": 0, "single": 0}
+    multi, single = mujoco.mj_multiRay, mujoco.mj_ray
+
+    def count_multi(*a):
+        calls["multi"] += 1
+        return multi(*a)
+
+    def count_single(*a, **k):
+        calls["single"] += 1
+        return single(*a, **k)
+
+    monkeypatch.setattr(mujoco, "mj_multiRay", count_multi)
+    monkeypatch.setattr(mujoco, "mj_ray", count_single)
+    rng = np.random.default_rng(0)
+    for _ in range(5):
+        sonar.ping(box_world.model, box_world.data, np.array([-0.3, 0, 0.05]), np.array([1.0, 0, 0]), rng)
+    assert calls == {"multi": 5, "single": 0}
+
+
+def test_noise_is_drawn_from_the_generator_and_sized_as_documented(box_world):
+    m, d = box_world.model, box_world.data
+    origin, axis = np.array([-in_to_m(22.0), 0, in_to_m(2)]), np.array([1.0, 0, 0])
+    a = [sonar.ping(m, d, origin, axis, np.random.default_rng(7)).range for _ in range(3)]
+    assert a[0] == a[1] == a[2]  # same seed, same ping
+    rng = np.random.default_rng(1)
+    r = np.array([sonar.ping(m, d, origin, axis, rng).range for _ in range(600)], dtype=float)
+    r = r[~np.isnan(r)]
+    true = in_to_m(20.0)
+    sigma = sonar.BEAM.range_noise_frac * true + in_to_m(sonar.BEAM.range_noise_in)
+    assert abs(r.mean() - true) < 4 * sigma / math.sqrt(len(r))
+    assert r.std() == pytest.approx(sigma, rel=0.2)
+    with pytest.raises(ValueError, match="Generator"):
+        sonar.ping(m, d, origin, axis)  # noise on without a generator
+
+
+def test_dropout_and_jitter_come_from_the_one_beam_model(box_world):
+    m, d = box_world.model, box_world.data
+    deaf = dataclasses.replace(sonar.BEAM, dropout=1.0)
+    p = sonar.ping(m, d, np.array([-0.3, 0, 0.05]), np.array([1.0, 0, 0]), np.random.default_rng(0), beam=deaf)
+    assert p.range is None and p.echoes.any()
+    # Beam-edge jitter changes the cone from ping to ping; without noise it never does.
+    rng = np.random.default_rng(0)
+    cones = {round(float(sonar.ping(m, d, np.zeros(3) + [0, 0, 0.5], [0, 0, -1.0], rng).directions[-1, 0]), 9)
+             for _ in range(4)}
+    assert len(cones) == 4
+    quiet_cones = {float(quiet(m, d, [0, 0, 0.5], [0, 0, -1]).directions[-1, 0]) for _ in range(3)}
+    assert len(quiet_cones) == 1
