@@ -131,6 +131,8 @@ class RobotEnvironment:
         self.observer = observer
         self.features: list[Feature] = list(procedures.position_features())
         self.labels = grasp_labels()
+        self.positions = {f.name: parse_position(f.group_key) for f in self.features}
+        self.stands: dict[str, dict] = {}  # object -> sensing position -> base pose
         self._worlds: dict[str, object] = {}
         self._sightings: dict[str, object] = {}
         self._referee = None
@@ -247,6 +249,8 @@ class RobotProbe:
         self._paid: set[str] = set()
         self.k = env.known(slug)
         self._obstacle = motion.obstacle_of(self.k)
+        self._stands = env.stands.setdefault(slug, {})  # sensing position -> base pose
+        self._move_memo: dict[Pose, float] = {}  # target pose -> seconds, from self.pose
         d, t = start
         self.pose: Pose = self._stand(in_to_m(d) - self.k.near_face(t), t)
         self.position = f"{d:g}in,{t:g}deg (start)"
@@ -266,12 +270,20 @@ class RobotProbe:
     # ------------------------------------------------------------------ moving
     def _stand(self, beyond_face_m: float, theta: float) -> Pose:
         """The base pose with the sonar ``beyond_face_m`` beyond the near face along theta."""
-        return self._motion.stand_pose(self.k, beyond_face_m, theta)
+        key = (beyond_face_m, theta)
+        pose = self._stands.get(key)
+        if pose is None:
+            pose = self._stands[key] = tuple(self._motion.stand_pose(self.k, beyond_face_m, theta))
+        return pose
 
     def _move_seconds(self, target: Pose) -> float:
-        if np.allclose(target, self.pose, atol=1e-9):
+        if target == self.pose:
             return 0.0  # already standing there
-        return float(self._motion.move_cost(self.pose, target, self._obstacle).seconds)
+        seconds = self._move_memo.get(target)
+        if seconds is None:
+            seconds = float(self._motion.move_cost(self.pose, target, self._obstacle).seconds)
+            self._move_memo[target] = seconds
+        return seconds
 
     def _move(self, target: Pose, label: str) -> float:
         seconds = self._move_seconds(target)
@@ -284,10 +296,11 @@ class RobotProbe:
                                      self.env.clock, seconds)
             self.env.clock += seconds
         self.pose, self.position = target, label
+        self._move_memo.clear()  # moving costs are from where the robot stands
         return seconds
 
     def _sensing_target(self, feature: Feature) -> tuple[Pose, str]:
-        d, t = parse_position(feature.group_key)
+        d, t = self.env.positions[feature.name]
         return self._stand(in_to_m(d), t), f"{d:g}in,{t:g}deg"
 
     # ------------------------------------------------------------------ Probe

@@ -1,0 +1,137 @@
+"""End to end: CS-HERO learns on the simulated robot (issue 5), checked against physics."""
+
+from __future__ import annotations
+
+import json
+import textwrap
+
+import pytest
+
+from hero_sim.cli import main
+from hero_sim.experiments.grasp_labels import parse_grasp_label
+from hero_sim.experiments.runner import run_robot
+from hero_sim.experiments.scenario import load_scenario
+
+SMALL = """
+kind = "robot"
+description = "three objects, noise off"
+seed = 3
+learners = ["cs-id3", "id3"]
+training = ["soda-can-upright", "tumbler-16oz-upright", "closed-box-11x9x12"]
+start_distances = [35]
+start_orientations = [250]
+noise = false
+grasp_costs = "table5"
+window = 6
+max_objects = 40
+"""
+
+
+@pytest.fixture(scope="module")
+def small(tmp_path_factory):
+    path = tmp_path_factory.mktemp("scen") / "small.toml"
+    path.write_text(SMALL)
+    scenario = load_scenario(str(path))
+    doc = run_robot(scenario, scenario.learners, scenario.seed, progress=False)
+    return scenario, doc
+
+
+def test_learning_converges_and_errors_stop(small):
+    _, doc = small
+    for name in ("cs-id3", "id3"):
+        block = doc["learners"][name]
+        assert block["converged_runs"] == 1, name
+        trace = block["trace"]
+        prefix = int(block["examples"])
+        # After the prefix (the convergence window) no object is mispredicted.
+        assert trace[prefix:], name
+        assert not any(item["error"] for item in trace[prefix:]), name
+        assert block["total_errors"] >= 1  # the first object has no prediction
+
+
+def test_cs_id3_measures_fewer_features_and_pays_less_than_id3(small):
+    _, doc = small
+    cs, id3 = doc["learners"]["cs-id3"], doc["learners"]["id3"]
+    assert cs["features_per_example"] < id3["features_per_example"]
+    assert id3["features_per_example"] == 72
+    assert cs["avg_cost"] < 0.5 * id3["avg_cost"]
+
+
+def test_every_grasp_attempt_in_the_trace_is_confirmed_by_physics(small):
+    """A fresh referee (no shared memo) re-simulates each attempt: same outcome."""
+    from hero_sim.hands.referee import Referee
+
+    scenario, doc = small
+    fresh = Referee()
+    objects = scenario.objects()
+    checked = 0
+    for item in doc["learners"]["cs-id3"]["trace"]:
+        for g in item["grasps"]:
+            proc, theta = parse_grasp_label(g["label"])
+            if proc == "No-Grab":
+                succeeded = any(fresh.attempt(objects[item["object"]], p, t).success
+                                for t in (0, 90, 180, 270)
+                                for p in ("Front-Pinch", "Front-Wrap", "Top-Pinch",
+                                          "Top-Vert-Grip", "Top-Hor-Grip"))
+                assert g["success"] == (not succeeded)
+            else:
+                out = fresh.attempt(objects[item["object"]], proc, g["approach"])
+                assert out.success == g["success"], (item["object"], g)
+            checked += 1
+    assert checked >= len(doc["learners"]["cs-id3"]["trace"])
+
+
+def test_trace_lists_moves_procedures_and_grasps(small):
+    _, doc = small
+    item = next(i for i in doc["learners"]["cs-id3"]["trace"] if i["measured"])
+    assert item["moves"] and {"from", "to", "seconds"} <= set(item["moves"][0])
+    assert item["procedures"]
+    measured_cost = sum(m["cost"] for m in item["measured"])
+    grasp_cost = sum(g["seconds"] for g in item["grasps"])
+    assert item["cost"] == pytest.approx(measured_cost + grasp_cost)
+
+
+def _write(tmp_path, text):
+    p = tmp_path / "bad.toml"
+    p.write_text(textwrap.dedent(text))
+    return str(p)
+
+
+@pytest.mark.parametrize("change, words", [
+    ('training = ["soda-can-upright", "no-such-thing"]', ["training[1]", "no-such-thing", "soda-can-lying"]),
+    ('learners = ["cs-id4"]', ["learners[0]", "cs-id4", "cs-ibl"]),
+    ("start_distances = [3]", ["start_distances[0]", "inside", "closed-box-11x9x12"]),
+    ("orders = -2", ["orders", ">= 1"]),
+    ('grasp_costs = "free"', ["grasp_costs", "ignore", "table5"]),
+])
+def test_invalid_scenarios_are_rejected_with_exit_status_2(tmp_path, capsys, change, words):
+    lines = [ln for ln in SMALL.strip().splitlines()
+             if not ln.startswith(change.split("=")[0].strip() + " ")]
+    path = _write(tmp_path, "\n".join(lines + [change]) + "\n")
+    assert main(["run", path, "--no-rrd", "--quiet", "--workers", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    assert "bad.toml" in err
+    for w in words:
+        assert w in err, (w, err)
+
+
+def test_cli_runs_writes_the_document_and_a_recording(tmp_path, capsys):
+    from hero_sim.experiments.recording import read_recording
+
+    scen = _write(tmp_path, SMALL.replace('learners = ["cs-id3", "id3"]', 'learners = ["cs-id3"]'))
+    out, rrd = tmp_path / "doc.json", tmp_path / "run.rrd"
+    assert main(["run", scen, "--json", str(out), "--rrd", str(rrd), "--quiet", "--workers", "1"]) == 0
+    doc = json.loads(out.read_text())
+    assert doc["kind"] == "robot"
+    trace = doc["learners"]["cs-id3"]["trace"]
+    rec = read_recording(rrd)
+    for path in ("world/robot/base", "world/object", "world/sonar/rays", "vision/image",
+                 "tree/text", "log", "plots/cumulative_errors"):
+        assert any(p == path or p.startswith(path + "/") for p in rec["entity_paths"]), path
+    assert rec["objects"] == list(range(len(trace)))
+    # Every measured procedure's pings are in the recording; every grasp attempt is logged.
+    procedures = {p for item in trace for p in item["procedures"]}
+    assert procedures == {p["procedure"] for p in rec["pings"]}
+    n_attempts = sum(len(item["grasps"]) for item in trace)
+    assert sum(line["text"].startswith("grasp ") for line in rec["log"]) == n_attempts
