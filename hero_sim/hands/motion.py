@@ -17,7 +17,7 @@ figures below are calibrated to the paper:
 * the move of figure 12, from (35 in, 250 deg) to (26 in, 270 deg), takes about 53 s.
 
 Both are met with ``DRIVE_IN_PER_S`` = 2.6 in/s, ``TURN_DEG_PER_S`` = 10 deg/s and
-``LOCALISE_S`` = 35 s (``tools/bench_sonar.py`` prints the figures; the tests check
+``LOCALISE_S`` = 34 s (``tools/bench_sonar.py`` prints the figures; the tests check
 them on a catalog object).
 
 Poses are base poses ``(x, y, yaw)`` in metres and radians, world frame. The base may be
@@ -36,11 +36,12 @@ from hero_sim.units import INCH, in_to_m
 
 DRIVE_IN_PER_S = 2.6
 TURN_DEG_PER_S = 10.0
-LOCALISE_S = 35.0
+LOCALISE_S = 34.0
 #: Horizontal distance from the base centre to the sonar when the robot stands at a
 #: sensing position with the sonar level and the arm at its preferred reach: shoulder
-#: 0.16 m ahead of the base centre + 0.30 m wrist reach + 0.054 m hand-to-sonar.
-SONAR_STANDOFF_M = 0.514
+#: 0.16 m ahead of the base centre + 0.30 m wrist reach + 0.084 m wrist-to-sonar
+#: (models/hero/robot.xml; tests/test_motion.py checks it against Robot.pose_sonar).
+SONAR_STANDOFF_M = 0.544
 #: The base keeps its centre this far beyond the object's silhouette when going around
 #: it: half the 16.5 in base width plus 2 in.
 CLEARANCE_M = in_to_m(16.5 / 2 + 2.0)

@@ -1,0 +1,59 @@
+"""`cshero sense`: output, JSON document, user objects, clear errors."""
+
+import json
+
+import pytest
+
+from hero_sim import cli
+
+
+def run(capsys, *argv):
+    rc = cli.main(["sense", *argv])
+    out = capsys.readouterr()
+    return rc, out.out, out.err
+
+
+def test_json_has_every_feature_at_the_positions_and_their_costs(tmp_path, capsys):
+    path = tmp_path / "can.json"
+    rc, out, _ = run(capsys, "soda-can-upright", "--position", "6,90", "--no-noise", "--json", str(path))
+    assert rc == 0
+    doc = json.loads(path.read_text())
+    assert doc["object"] == "soda-can-upright"
+    assert len(doc["features"]) == 10 and set(doc["costs"]) == set(doc["features"])
+    assert doc["costs"]["Top-Hole?@6in,90deg"] == 84 and doc["costs"]["Width@6in,90deg"] == 105
+    assert doc["features"]["Top-Hole?@6in,90deg"] is False
+    assert doc["features"]["Height@6in,90deg"] == pytest.approx(4.83, abs=0.5)
+    assert "Height@6in,90deg" in out
+
+
+def test_same_seed_same_noisy_result(tmp_path, capsys):
+    docs = []
+    for k in range(2):
+        path = tmp_path / f"{k}.json"
+        assert run(capsys, "closed-box-2x2x2", "--position", "24,0", "--seed", "3", "--json", str(path))[0] == 0
+        docs.append(json.loads(path.read_text()))
+    assert docs[0] == docs[1] and len(docs[0]["features"]) == 4
+
+
+def test_user_object_from_a_scenario(tmp_path, capsys):
+    scenario = tmp_path / "mine.toml"
+    scenario.write_text(
+        'kind = "robot"\nnoise = false\n[[objects]]\nname = "squat-can"\nshape = "can"\n'
+        "diameter = 2.5\nheight = 5.0\nplacement = \"upright\"\n"
+    )
+    path = tmp_path / "squat.json"
+    rc, _, _ = run(capsys, "squat-can", "--scenario", str(scenario), "--position", "6,0", "--json", str(path))
+    assert rc == 0
+    doc = json.loads(path.read_text())
+    assert doc["features"]["Height@6in,0deg"] == pytest.approx(5.0, abs=0.5)
+    assert doc["features"]["Width@6in,0deg"] == pytest.approx(2.5, abs=0.5)
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["no-such-thing"], "soda-can-upright"),
+    (["soda-can-upright", "--position", "7,90"], "6,90"),
+    (["soda-can-upright", "--position", "six"], "24,270"),
+])
+def test_unknown_object_or_position_exits_2_naming_the_choices(capsys, argv, needle):
+    rc, _, err = run(capsys, *argv)
+    assert rc == 2 and "valid choices" in err and needle in err
