@@ -148,8 +148,8 @@ def parse_robot(t: Table, name: str) -> RobotScenario:
         grasp_costs=grasp_costs, placement_yaw=float(yaw), compare_trees=compare,
     )
     # A start must lie outside every object (the robot's sonar starts there).
-    for slug, obj in scenario.objects().items():
-        reach = _footprint_radius_in(obj)
+    reaches = {slug: _footprint_radius_in(obj) for slug, obj in scenario.objects().items()}
+    for slug, reach in sorted(reaches.items(), key=lambda kv: -kv[1]):  # the largest first
         for i, d in enumerate(distances):
             if d <= reach + 1.0:
                 raise t.error(
