@@ -211,7 +211,7 @@ import os, sys
 from hero_sim.experiments import events as ev
 from hero_sim.experiments.recording import RerunRecorder
 from hero_sim.experiments.synthetic_run import SyntheticRunSize, synthetic_events
-recorder = RerunRecorder(sys.argv[1], "synthetic", 0)
+recorder = RerunRecorder(sys.argv[1], "synthetic", 0, disk_flush_seconds=0)
 for e in synthetic_events(SyntheticRunSize(objects=4, procedures=1, pings=5, rays=4)):
     recorder(e)
     if isinstance(e, ev.PingRecord) and e.sim_time > 0 and recorder._obj == 2:

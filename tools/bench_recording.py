@@ -1,4 +1,4 @@
-"""Benchmark: what Rerun recording costs per event and per object.
+"""Benchmark: what Rerun recording costs per event and per object, and on real runs.
 
 Feeds a synthetic event stream of a real run's size (default 20 objects x 10 procedures x
 80 pings x 30 rays, plus body frames of 12 bodies for every ping, move step and grasp
@@ -8,8 +8,15 @@ timing, so only the recorder is measured. Compare the time per object with a rea
 wall time per object (``--real-seconds-per-object``) to get the overhead; the goal is at
 most 30 %.
 
+With ``--scenario NAME`` it times the first run of a real robot scenario instead (the
+physics is prepared once, outside the timing), three ways: without observer, with an
+observer that drops every event (what making the events costs the runner), and recorded
+to an .rrd (everything recording costs, but the one-time ``import rerun`` of a process,
+printed apart).
+
     python tools/bench_recording.py
     python tools/bench_recording.py --objects 5 --real-seconds-per-object 2.5
+    python tools/bench_recording.py --scenario quickstart
 """
 
 from __future__ import annotations
@@ -18,6 +25,7 @@ import argparse
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 # Runnable from a checkout without `pip install -e .`.
@@ -37,7 +45,12 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3, help="best of N recordings")
     parser.add_argument("--real-seconds-per-object", type=float, default=None,
                         help="a real run's wall time per object, to print the overhead")
+    parser.add_argument("--scenario", default=None,
+                        help="time the first run of this robot scenario instead")
     args = parser.parse_args()
+    if args.scenario:
+        bench_real_run(args.scenario, args.repeat)
+        return
 
     size = SyntheticRunSize(objects=args.objects, procedures=args.procedures,
                             pings=args.pings, rays=args.rays)
@@ -71,6 +84,46 @@ def main() -> None:
         print(f"overhead on a run of {args.real_seconds_per_object:.2f} s per object: "
               f"{per_object / args.real_seconds_per_object * 100:.1f} % (goal <= 30 %)")
     assert isinstance(events[-1], ev.RunFinished)
+
+
+def bench_real_run(name: str, repeat: int) -> None:
+    import subprocess
+
+    from hero_sim.experiments import runner
+    from hero_sim.experiments.scenario import load_scenario
+
+    scenario = load_scenario(name)
+    knowledge = runner.prepare_knowledge(scenario)
+    spec = runner.plan_runs(scenario, scenario.learners[:1], scenario.seed, knowledge)[0]
+    spec = replace(spec, with_trace=False)
+    import_s = float(subprocess.run(
+        [sys.executable, "-c", "import time; t = time.perf_counter(); import rerun; "
+         "print(time.perf_counter() - t)"], capture_output=True, text=True).stdout)
+
+    with tempfile.TemporaryDirectory() as tmp:
+        modes = {
+            "no observer": lambda: runner.execute_run(spec),
+            "events only (dropped)": lambda: runner.execute_run(spec, observer=lambda e: None),
+            "recorded": lambda: runner.execute_run(
+                replace(spec, record_path=str(Path(tmp) / "run.rrd"))),
+        }
+        modes["recorded"]()  # pays `import rerun` and warms caches before timing
+        best = {m: float("inf") for m in modes}
+        objects = 0
+        for _ in range(repeat):
+            for mode, run in modes.items():
+                start = time.perf_counter()
+                out = run()
+                best[mode] = min(best[mode], time.perf_counter() - start)
+                objects = out["objects"]
+        size_mb = (Path(tmp) / "run.rrd").stat().st_size / 1e6
+    base = best["no observer"]
+    print(f"{name}: first run ({spec.learner}), {objects} objects, best of {repeat}")
+    for mode, seconds in best.items():
+        print(f"  {mode:<22} {seconds:7.3f} s  ({seconds / objects * 1e3:6.1f} ms per object, "
+              f"{(seconds / base - 1) * 100:+6.1f} % vs no observer)")
+    print(f"  import rerun (once per process): {import_s:.2f} s")
+    print(f"  recording file: {size_mb:.2f} MB")
 
 
 if __name__ == "__main__":

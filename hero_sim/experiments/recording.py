@@ -28,18 +28,20 @@ Two timelines: ``sim_time`` (the run's simulated clock, seconds) and ``object`` 
 object's index in the run). Everything temporal is stamped on both.
 
 Why it is cheap: the high-rate events (body frames, pings, log lines) are buffered and
-sent as columns (``send_columns``) when an object finishes, one chunk per entity, instead
+sent as columns (``send_columns``), one chunk per entity, instead
 of one ``log`` call per event: a ping of 30 rays costs ~13 us that way against ~330 us
 logged on its own, and a full object (800 pings, 1 200 frames of 12 bodies) records in
-~40 ms (``tools/bench_recording.py``). Each finished object is flushed to the file, so
-a run killed mid-object loses only that object's data: the file (without its footer)
-still reads back with everything up to the last finished object.
+~40 ms (``tools/bench_recording.py``). Buffers are sent and pushed to the file when an
+object ends, at most once a second of wall time, so a run killed mid-object loses its current
+object and at most the last second before it: the file (without its footer) still
+reads back up to there.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import time
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -69,6 +71,10 @@ DEFAULT_MISS_LENGTH = 0.6
 # Buffered high-rate rows are sent early when a buffer reaches this many rows, so a long
 # object does not hold an unbounded amount of memory.
 FLUSH_ROWS = 4096
+
+# Finished objects reach the disk at most this often (s of wall time): what a killed run
+# can lose beyond its current object.
+DISK_FLUSH_SECONDS = 1.0
 
 PLOT_SERIES = {
     "cumulative_errors": "cumulative errors",
@@ -166,6 +172,8 @@ class RerunRecorder:
         application_id: Rerun's application id.
         run_index: which run of a sweep this is (part of the recording id).
         miss_length: how long (m) a ray without a hit is drawn.
+        disk_flush_seconds: the least wall time between two pushes of finished objects
+            to the file (0: after every object).
 
     Raises:
         CSHeroError: the file cannot be written.
@@ -180,12 +188,14 @@ class RerunRecorder:
         *,
         run_index: int = 0,
         miss_length: float = DEFAULT_MISS_LENGTH,
+        disk_flush_seconds: float = DISK_FLUSH_SECONDS,
     ):
         import rerun as rr
 
         self.path = Path(path)
         self.scenario, self.seed = scenario, seed
         self.miss_length = float(miss_length)
+        self.disk_flush_seconds = float(disk_flush_seconds)
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
@@ -208,6 +218,7 @@ class RerunRecorder:
         for key, title in PLOT_SERIES.items():
             self._rec.log(f"plots/{key}", rr.SeriesLines(names=title), static=True)
         self._closed = False
+        self._last_disk_flush = time.monotonic()
         self._bodies: list[str] = []
         self._obj = 0
         self._time = 0.0
@@ -269,7 +280,6 @@ class RerunRecorder:
                    f"{len(e.objects)} objects: {', '.join(e.objects)}")
 
     def _on_object_started(self, e: ev.ObjectStarted) -> None:
-        self._flush_buffers()
         self._obj = int(e.index)
         self._time = float(e.sim_time)
         self._stamp()
@@ -386,8 +396,14 @@ class RerunRecorder:
                            ("cost_per_object", e.cost),
                            ("library_size", e.library_size)):
             self._rec.log(f"plots/{key}", rr.Scalars([float(value)]))
-        # Push finished objects to disk: a run killed later still leaves them readable.
-        self.flush()
+        # Send the buffered rows and push them to disk so a run killed later still leaves
+        # its finished objects readable -- but at most once a second: each send has a
+        # fixed cost per entity and a blocking flush costs ~20 ms, as much as a quick
+        # object's whole run. Rows carry their own timelines, so sending late is exact.
+        now = time.monotonic()
+        if now - self._last_disk_flush >= self.disk_flush_seconds:
+            self.flush()
+            self._last_disk_flush = now
 
     def _on_run_finished(self, e: ev.RunFinished) -> None:
         self._buffer_text(self._time, "INFO",
