@@ -43,7 +43,10 @@ class BeamModel:
         ring_fractions: radii of the rings of rays, as fractions of the half-angle (an
             axis ray is always cast too).
         ring_rays: rays per ring; multiples of 4 so that every ring has rays exactly in
-            the beam's horizontal and vertical planes, where the sweeps find edges.
+            the beam's horizontal and vertical planes, where the sweeps find edges. 81
+            rays in all: at 6 in the outer ring's rays are 0.12 in apart, close enough
+            to find a cup's 0.08 in rim most of the time (49 rays missed it often enough
+            to bias S-Sweep and D-Scan readings of cups).
         incidence_cutoff_deg: a ray returns only when it meets a surface within this angle
             of the surface normal. Webots' sonar uses 22.5 deg for smooth surfaces; the
             paper's cardboard, foam and can surfaces echo far more obliquely (figure 12
@@ -187,8 +190,12 @@ class _Cache:
 
     def cone(self, half_deg: float) -> np.ndarray:
         t = self.frac * math.radians(half_deg)
+        out = np.empty((len(t), 3))
         st = np.sin(t)
-        return np.column_stack([st * self.cphi, st * self.sphi, np.cos(t)])
+        np.multiply(st, self.cphi, out=out[:, 0])
+        np.multiply(st, self.sphi, out=out[:, 1])
+        np.cos(t, out=out[:, 2])
+        return out
 
 
 _CACHES: dict[BeamModel, _Cache] = {}
@@ -230,9 +237,10 @@ def ping(model, data, origin, direction, rng: np.random.Generator | None = None,
     dist = cache.dist.copy()
     # Incidence: the angle between the ray and the surface normal, whichever way the
     # mesh's face winding makes the normal point. A ray that meets a surface too
-    # obliquely returns nothing but is still blocked by it.
-    cos_inc = np.abs((dirs * cache.normal.reshape(n, 3)).sum(1))
-    echo = (dist >= beam.min_range_in * INCH) & (dist <= max_m) & (cos_inc >= cache.cos_cut)
+    # obliquely returns nothing but is still blocked by it. Misses (-1) fail the
+    # minimum range; mj_multiRay's cutoff already dropped what lies beyond the maximum.
+    cos_inc = np.abs(np.einsum("ij,ij->i", dirs, cache.normal.reshape(n, 3)))
+    echo = (dist >= beam.min_range_in * INCH) & (cos_inc >= cache.cos_cut)
     rng_m: float | None = None
     geom = -1
     if echo.any() and not (noise and rng.random() < beam.dropout):
