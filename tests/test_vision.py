@@ -57,3 +57,29 @@ def test_no_object_is_a_clear_error():
     w.data.qpos[:3] = [10.0, 10.0, 0.0]  # out of the room
     with pytest.raises(SimulationError, match="no object"):
         vision.observe(w)
+
+
+@pytest.fixture(scope="module")
+def tumbler_world():
+    from hero_sim.world.catalog import get_object
+    from hero_sim.world.scene import World
+
+    return World(get_object("tumbler-32oz-lying"))
+
+
+def test_catalog_object_in_the_real_scene(tumbler_world):
+    """A lying tumbler's 0 deg axis points to its rim half (wider, so more pixels)."""
+    from hero_sim.world.objects import placed_bounds
+
+    w = tumbler_world
+    lo, hi = placed_bounds(w.obj)
+    for yaw in (0.0, 125.0):
+        w.place_object(0.1, -0.2, yaw)
+        s = vision.observe(w)
+        # The catalog lays the lying tumbler's rim toward +x at yaw 0 (facing 0).
+        assert abs((s.axis_deg - yaw - w.obj.facing + 180) % 360 - 180) < 2.0
+        assert m_to_in(s.near_face(90)) == pytest.approx(m_to_in(hi[1] - lo[1]) / 2, abs=0.08)
+        length = m_to_in(s.near_face(0) + s.near_face(180))
+        assert length == pytest.approx(m_to_in(hi[0] - lo[0]), abs=0.1)
+        assert s.robot_pose == pytest.approx(w.robot.base_pose)
+    w.place_object()

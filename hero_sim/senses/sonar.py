@@ -78,7 +78,7 @@ class BeamModel:
     max_range_in: float = 420.0
     range_noise_frac: float = 0.005
     range_noise_in: float = 0.04
-    edge_jitter_deg: float = 0.8
+    edge_jitter_deg: float = 0.6
     position_jitter_in: float = 0.05
     dropout: float = 0.005
 
