@@ -119,6 +119,7 @@ class Library:
         spans = np.array([f.high - f.low for f in self.features], float)
         self.spans = np.where(spans > 0, spans, 1.0)
         self.version = 0  # bumped on every change, for caches
+        self.layout = 0  # bumped when codes are renumbered (merges) or a class appears
         for e in examples:
             self.add(e)
 
@@ -163,6 +164,7 @@ class Library:
                 if merge is not None:  # a value bridged two clusters: one branch now
                     col = self._codes[:n, j]
                     col[col == merge[0]] = merge[1]
+                    self.layout += 1
                 self.ncodes[j] = max(self.ncodes[j], book.next_code)
             else:
                 table = self._discrete[j]
@@ -172,6 +174,7 @@ class Library:
                 code = table[value]
             row_codes[j] = code
         if example.label not in self.class_index:
+            self.layout += 1
             self.class_index[example.label] = len(self.classes)
             self.classes.append(example.label)
         self._labels[n] = self.class_index[example.label]
@@ -221,6 +224,18 @@ class Library:
             diff[:, num] = np.where(same, 0.0, np.minimum(d, 1.0))
         diff[codes == UNKNOWN] = 0.5
         return cols, diff
+
+    def column_difference(self, feature: str, value: Value) -> np.ndarray:
+        """Per-example difference to ``value`` on one feature (0.5 where unknown)."""
+        j = self.index[feature]
+        codes = self.codes[:, j]
+        code = self.code_of(j, value)
+        diff = (codes != code).astype(float)
+        if self.numeric_mask[j]:
+            d = np.abs(self.nums[:, j] - float(value)) / self.spans[j]
+            diff = np.where(codes == code, 0.0, np.minimum(d, 1.0))
+        diff[codes == UNKNOWN] = 0.5
+        return diff
 
     # ---- files --------------------------------------------------------------------------
     def to_json(self) -> dict:

@@ -83,6 +83,85 @@ def gains(library: Library, idx: np.ndarray, cols: np.ndarray) -> np.ndarray:
     return h - weighted / n - (n_unknown / n) * h
 
 
+def count_table(library: Library, idx: np.ndarray, width: int) -> np.ndarray:
+    """Counts (feature, code + 1, class) over the examples ``idx``; code + 1 = 0: unknown."""
+    nf, k = len(library.features), len(library.classes)
+    sub = library.codes[idx].astype(np.int64) + 1
+    y = library.labels[idx].astype(np.int64)
+    flat = ((np.arange(nf, dtype=np.int64) * width)[None, :] + sub) * k + y[:, None]
+    return np.bincount(flat.ravel(), minlength=nf * width * k).reshape(nf, width, k)
+
+
+def gains_from_counts(counts: np.ndarray, cols: np.ndarray, classes: np.ndarray | None) -> np.ndarray:
+    """Information gain of ``cols`` from a count table, over the classes kept (None: all)."""
+    c = counts[cols]
+    if classes is not None:
+        c = c[:, :, classes]
+    if c.shape[0] == 0:
+        return np.zeros(0)
+    per_class = c[0].sum(axis=0)
+    n = per_class.sum()
+    if n == 0:
+        return np.zeros(cols.size)
+    h = float(np.log2(n) - _xlogx(per_class).sum() / n)
+    if h == 0.0:
+        return np.zeros(cols.size)
+    known = c[:, 1:, :]
+    n_v = known.sum(axis=2)
+    weighted = (_xlogx(n_v) - _xlogx(known).sum(axis=2)).sum(axis=1)
+    n_unknown = c[:, 0, :].sum(axis=1)
+    return h - weighted / n - (n_unknown / n) * h
+
+
+class CountCache:
+    """Count tables of the nodes on recent classification paths, kept up to date.
+
+    The lazy CS-ID3 path visits the same few nodes object after object; recounting their
+    examples each time is the learner's main cost (10^4 examples x 72 features). A table
+    is counted once over every class (failed classes are masked out when reading), and
+    each saved example is added to the tables of the paths it matches.
+    """
+
+    def __init__(self, library: Library, limit: int = 256):
+        self.library = library
+        self.limit = limit
+        self.tables: dict[tuple, np.ndarray] = {}
+        self._layout = library.layout
+        self._width = 0
+
+    def _check_layout(self) -> None:
+        lib = self.library
+        need = int(lib.ncodes.max(initial=0)) + 1
+        if lib.layout != self._layout or need > self._width:
+            self.tables.clear()
+            self._layout = lib.layout
+            self._width = max(8, 2 * need)
+
+    def get(self, path: tuple, idx_all: np.ndarray) -> np.ndarray:
+        """The table of the node at ``path`` whose examples (every class) are ``idx_all``."""
+        self._check_layout()
+        table = self.tables.get(path)
+        if table is None:
+            if len(self.tables) >= self.limit:
+                self.tables.clear()
+            table = count_table(self.library, idx_all, self._width)
+            self.tables[path] = table
+        return table
+
+    def added(self) -> None:
+        """Account for the example just appended to the library."""
+        lib = self.library
+        if lib.layout != self._layout or int(lib.ncodes.max(initial=0)) + 1 > self._width:
+            self.tables.clear()
+            return
+        row = lib.codes[-1]
+        y = int(lib.labels[-1])
+        cols = np.arange(row.size)
+        for path, table in self.tables.items():
+            if all(row[c] == code for c, code in path):
+                table[cols, row + 1, y] += 1
+
+
 @dataclass(frozen=True)
 class Step:
     """What a tree does at one node: stop with a class, or test a feature.
@@ -104,17 +183,19 @@ def node_step(
     costs: np.ndarray,
     tolerance: float = TIE_TOLERANCE,
     preferred: int | None = None,
+    gain_values: np.ndarray | None = None,
 ) -> Step:
     """Leaf or test at a node (Table 2: predict when one class or no feature with I > 0).
 
-    ``preferred`` is the column this node tested before (it wins ties, see ``choose``).
+    ``preferred`` is the column this node tested before (it wins ties, see ``choose``);
+    ``gain_values`` the candidates' gains when already known (from a :class:`CountCache`).
     """
     if idx.size == 0:
         return Step(None, None)
     labels = library.labels[idx]
     if (labels == labels[0]).all() or candidates.size == 0:
         return Step(majority(library, idx), None)
-    g = gains(library, idx, candidates)
+    g = gains(library, idx, candidates) if gain_values is None else gain_values
     pref = None
     if preferred is not None:
         hit = np.flatnonzero(candidates == preferred)
@@ -131,6 +212,7 @@ class Follow:
 
     idx: np.ndarray
     leaf: bool
+    code: int | None = None  # the branch followed (None for a fallback leaf)
 
 
 def follow(
@@ -142,14 +224,14 @@ def follow(
     if code >= 0:
         child = idx[codes == code]
         if child.size:
-            return Follow(child, False)
+            return Follow(child, False, int(code))
     if fallback == "nearest" and library.numeric_mask[col] and value is not None:
         known = codes >= 0
         if known.any():
             vals = library.nums[idx[known], col]
             nearest = int(np.argmin(np.abs(vals - float(value))))
             target = codes[known][nearest]
-            return Follow(idx[codes == target], False)
+            return Follow(idx[codes == target], False, int(target))
     unknown = idx[codes == UNKNOWN]
     if unknown.size:
         return Follow(unknown, True)

@@ -29,7 +29,7 @@ import numpy as np
 
 from ..features import Feature
 from ..framework import Learner, ObjectState
-from .distance import distances, nearest_class
+from .distance import IncrementalDistances, distances, nearest_class
 
 
 class CSIBL(Learner):
@@ -61,8 +61,12 @@ class CSIBL(Learner):
 
     def identify(self, state: ObjectState) -> dict:
         lib = self.library
+        inc = state.notes.get("dist")
+        if inc is None:
+            inc = state.notes["dist"] = IncrementalDistances(lib)
+        inc.update(state.values)
         idx = lib.indices_without(state.excluded)
-        dist = distances(lib, idx, state.values)
+        dist = inc.view(idx)
         info = {"idx": idx, "dist": dist, "choice": None}
         if idx.size == 0:
             return info
@@ -75,31 +79,32 @@ class CSIBL(Learner):
         k = len(lib.classes)
         class_low = np.full(k, np.inf)
         np.minimum.at(class_low, labels, low)
-        winners = []
-        for i in ident:
-            others = np.delete(class_low, labels[i])
-            if high[i] < (others.min() if others.size else np.inf):
-                winners.append(i)
-        if winners:
-            best = min(winners, key=lambda i: (high[i], i))
+        order = np.argsort(class_low)
+        best_class = order[0]
+        second = class_low[order[1]] if k > 1 else np.inf
+        other_low = np.where(labels[ident] == best_class, second, class_low[best_class])
+        wins = ident[high[ident] < other_low]
+        if wins.size:
+            best = wins[np.lexsort((wins, high[wins]))[0]]
             info["label"] = lib.classes[labels[best]]
             return info
-        cands = ident[dist.missing[ident].any(axis=1)]
+        has_missing = inc.missing_rows(idx[ident]).any(axis=1)
+        cands = ident[has_missing]
         if cands.size == 0:
             chosen = ident[np.argmin(now[ident])]
             blocking = np.flatnonzero((labels != labels[chosen]) & (low <= high[chosen] + 1e-12))
-            cands = blocking[dist.missing[blocking].any(axis=1)]
+            cands = blocking[inc.missing_rows(idx[blocking]).any(axis=1)]
         if cands.size:
-            info["choice"] = self._choose(state, idx, dist, now, cands)
+            info["choice"] = self._choose(state, idx, inc, now, cands)
         return info
 
-    def _choose(self, state, idx, dist, now, cands) -> str:
+    def _choose(self, state, idx, inc, now, cands) -> str:
         """Equations 1 and 2 over the candidate examples; the chosen example's best feature."""
         lib = self.library
         probs = self._value_probabilities()
         nf = len(self.features)
         codes = lib.codes[idx[cands]]  # (m, F)
-        miss = dist.missing[cands]
+        miss = inc.missing_rows(idx[cands])
         p = np.zeros(codes.shape)
         for j in np.flatnonzero(miss.any(axis=0)):
             rows = miss[:, j]

@@ -31,7 +31,7 @@ from ..features import Feature
 from ..framework import Learner, ObjectState
 from ..library import majority
 from ..measures import TIE_TOLERANCE, get_measure
-from ..tree import Node, build_tree, follow, node_step, signature
+from ..tree import CountCache, Node, build_tree, follow, gains_from_counts, node_step, signature
 
 
 class CSID3(Learner):
@@ -41,6 +41,7 @@ class CSID3(Learner):
     under which two features tie and the one declared first wins."""
 
     name = "cs-id3"
+    CACHE_MIN = 64  # nodes with fewer examples are counted directly
     PARAMS = ("measure", "c", "fallback", "tie_tolerance")
 
     def __init__(
@@ -63,6 +64,7 @@ class CSID3(Learner):
         # path -> column tested there last time; a test is kept unless another is clearly
         # better (see cslearn.measures.choose), so the tree can converge.
         self.memory: dict[tuple, int] = {}
+        self.counts = CountCache(self.library)
 
     # ---- the five functions -----------------------------------------------------------------
     def start(self, state: ObjectState) -> None:
@@ -75,6 +77,7 @@ class CSID3(Learner):
             notes.update(
                 excluded=state.excluded,
                 idx=self.library.indices_without(state.excluded),
+                idx_all=np.arange(len(self.library)),
                 cand=np.arange(len(self.features)),
                 leaf=False,
                 step=None,
@@ -89,8 +92,16 @@ class CSID3(Learner):
         costs = np.array([state.cost(self.features[j].name) for j in cand], float)
         # After a failure the library differs (classes excluded): no memory of tests there.
         memory = self.memory if not state.excluded else {}
-        step = node_step(self.library, node["idx"], cand, self.measure, costs,
-                         self.tie_tolerance, memory.get(node["path"]))
+        lib = self.library
+        keep = None
+        if state.excluded:
+            keep = np.array([c not in state.excluded for c in lib.classes], bool)
+        g = None
+        if node["idx"].size > self.CACHE_MIN and cand.size:
+            table = self.counts.get(node["path"], node["idx_all"])
+            g = gains_from_counts(table, cand, keep)
+        step = node_step(lib, node["idx"], cand, self.measure, costs,
+                         self.tie_tolerance, memory.get(node["path"]), g)
         if step.feature is not None and not state.excluded:
             self.memory[node["path"]] = step.feature
         node["step"] = step
@@ -107,9 +118,11 @@ class CSID3(Learner):
         col = self.library.index[feature]
         value = state.values.get(feature)
         went = follow(self.library, node["idx"], col, value, self.fallback)
-        code = self.library.code_of(col, value)
-        node.update(idx=went.idx, cand=node["cand"][node["cand"] != col], leaf=went.leaf,
-                    step=None, path=node["path"] + ((col, int(code)),))
+        idx_all = node["idx_all"]
+        if not went.leaf:
+            idx_all = idx_all[self.library.codes[idx_all, col] == went.code]
+        node.update(idx=went.idx, idx_all=idx_all, cand=node["cand"][node["cand"] != col],
+                    leaf=went.leaf, step=None, path=node["path"] + ((col, went.code),))
 
     def discriminate(self, state: ObjectState, error: bool) -> str | None:
         if np.isinf(self.c):
@@ -120,6 +133,7 @@ class CSID3(Learner):
 
     def update(self, state: ObjectState, error: bool) -> bool:
         self.library.add(self.new_example(state))
+        self.counts.added()
         return True
 
     def description(self) -> Hashable:
@@ -136,11 +150,19 @@ class CSID3(Learner):
         lib = self.library
         if not len(lib) or state.correct is None:
             return np.zeros(0, dtype=np.int64)
+        other = np.flatnonzero(lib.labels != lib.class_index.get(state.correct, -1))
         values = {k: v for k, v in state.values.items() if k in lib.index}
-        _, diff = lib.differences(values)
+        if self.c == 0.0:
+            # Fast path: keep the examples that have every value the new example has.
+            for name, value in values.items():
+                col = lib.index[name]
+                other = other[lib.codes[other, col] == lib.code_of(col, value)]
+                if not other.size:
+                    break
+            return other
+        _, diff = lib.differences(values, other)
         dist = np.sqrt((diff**2).sum(axis=1))
-        other = lib.labels != lib.class_index.get(state.correct, -1)
-        return np.flatnonzero(other & (dist <= self.c + 1e-9))
+        return other[dist <= self.c + 1e-9]
 
     def tree(self) -> Node:
         """The full tree this learner would build from its library (base feature costs)."""

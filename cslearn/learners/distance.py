@@ -26,7 +26,7 @@ class Distances:
     now: np.ndarray  # with 0.5 for unknowns
     low: np.ndarray  # lower bound once the new object's missing features are measured
     high: np.ndarray  # upper bound
-    missing: np.ndarray  # bool (examples x features): known in the example, not in the new one
+    missing: np.ndarray | None  # bool (examples x features): known in the example, not in the new one
 
 
 def distances(library: Library, idx: np.ndarray, values: Mapping[str, Value]) -> Distances:
@@ -40,6 +40,42 @@ def distances(library: Library, idx: np.ndarray, values: Mapping[str, Value]) ->
     return Distances(
         idx=idx, now=shared + 0.25 * n_missing, low=shared, high=shared + n_missing, missing=missing
     )
+
+
+class IncrementalDistances:
+    """:func:`distances` for every saved example, updated feature by feature.
+
+    CS-IBL asks for distances after every measurement; recomputing them over the whole
+    library each time costs O(examples x known features) per step.
+    """
+
+    def __init__(self, library: Library):
+        self.library = library
+        self.known: set[str] = set()
+        self.shared = np.zeros(len(library))
+        self.n_missing = (library.codes >= 0).sum(axis=1).astype(float)
+        self.known_mask = np.zeros(len(library.features), bool)
+
+    def update(self, values: Mapping[str, Value]) -> None:
+        lib = self.library
+        for name, value in values.items():
+            if name in self.known or name not in lib.index:
+                continue
+            self.known.add(name)
+            j = lib.index[name]
+            self.known_mask[j] = True
+            self.shared += lib.column_difference(name, value) ** 2
+            self.n_missing -= lib.codes[:, j] >= 0
+
+    def view(self, idx: np.ndarray) -> Distances:
+        """Squared distances of the examples ``idx``; ``missing`` is computed lazily by rows."""
+        shared, nm = self.shared[idx], self.n_missing[idx]
+        return Distances(idx=idx, now=shared + 0.25 * nm, low=shared, high=shared + nm,
+                         missing=None)
+
+    def missing_rows(self, rows: np.ndarray) -> np.ndarray:
+        """Bool (len(rows) x features): known in the example, not in the new one."""
+        return (self.library.codes[rows] >= 0) & ~self.known_mask[None, :]
 
 
 def nearest_class(library: Library, idx: np.ndarray, dist: np.ndarray) -> str | None:

@@ -1,0 +1,62 @@
+"""`cshero run`: tables, the JSON document on stdout with `--json -`, exit status 2."""
+
+import json
+
+import pytest
+
+from hero_sim.cli import main
+
+KEYS = {"avg_cost", "total_errors", "examples", "library_size", "total_cost",
+        "features_per_example", "asymptotic_avg_cost", "runs", "converged_runs"}
+
+
+@pytest.fixture(scope="module")
+def simple_doc(tmp_path_factory):
+    path = tmp_path_factory.mktemp("out") / "simple.json"
+    assert main(["run", "simple_example", "--json", str(path)]) == 0
+    return json.loads(path.read_text())
+
+
+def test_simple_example_document(simple_doc):
+    assert simple_doc["scenario"] == "simple_example" and simple_doc["kind"] == "simple"
+    assert set(simple_doc["learners"]) == {"cs-id3", "id3", "cs-ibl", "ibl"}
+    cs = simple_doc["learners"]["cs-id3"]
+    assert KEYS <= set(cs)
+    assert (cs["total_errors"], cs["total_cost"], cs["examples"]) == (5, 1600, 7)
+    t = cs["trace"][3]
+    assert t["object"] == "tennis-can" and t["predicted"] == "Small-Cup-Grasp"
+    assert [m["feature"] for m in t["measured"]] == ["Depth", "Width"] and t["cost"] == 300
+    assert simple_doc["learners"]["id3"]["total_cost"] == 3000
+
+
+def test_json_to_stdout_and_tables_to_stderr(capsys):
+    assert main(["run", "--learner", "id3", "--json", "-", "--seed", "3"]) == 0
+    out, err = capsys.readouterr()
+    doc = json.loads(out)
+    assert doc["seed"] == 3 and list(doc["learners"]) == ["id3"]
+    assert "avg cost" in err and "id3" in err
+
+
+def test_synthetic_grid_cells(tmp_path, capsys):
+    path = tmp_path / "grid.toml"
+    path.write_text('kind = "synthetic"\nconcept = "A and (B or not C)"\nirrelevant = [0, 1]\n'
+                    'cost_conditions = [3]\nruns = 1\nwindow = 20\nmax_objects = 300\n')
+    assert main(["run", str(path), "--json", "-"]) == 0
+    out, err = capsys.readouterr()
+    doc = json.loads(out)
+    assert [(c["irrelevant"], c["cost_condition"]) for c in doc["cells"]] == [(0, 3), (1, 3)]
+    for cell in doc["cells"]:
+        assert cell["optimal_cost"] > 0
+        for block in cell["learners"].values():
+            assert KEYS <= set(block) and "trace" not in block
+    assert "optimal" in err
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["run", "nope"], "no such scenario"),
+    (["run", "--learner", "c4.5"], "unknown learner 'c4.5'"),
+])
+def test_user_mistakes_exit_2_without_traceback(capsys, argv, words):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert words in err and "Traceback" not in err

@@ -1,0 +1,163 @@
+"""Benchmark: the learners' own time per object, and ID3's full build against scikit-learn.
+
+For each library size (default 10^2 .. 10^5 examples) over 72 features (24 Boolean, 24
+nominal with 4 values, 24 numeric on a 1-inch grid with 0.3 in. expected error, six
+classes decided by a few features plus 2 % label noise), a learner is given a library of
+that size, decides ``--warmup`` objects untimed (a learner in use revisits its recent
+paths, whose counts CS-ID3 keeps), then ``--objects`` new objects through the Table 1
+loop. Reported:
+milliseconds per object of the learner's own work (identify, predict, select,
+discriminate, update), with the probe's time subtracted.
+
+* CS-ID3 and CS-IBL libraries hold partial examples (each feature known with probability
+  0.5), as they do in use; ID3's holds complete examples.
+* "ID3 full build" is :func:`cslearn.tree.build_tree` with plain information gain on the
+  complete examples -- what brute-force incremental ID3 redoes after every object -- and is
+  compared with ``sklearn.tree.DecisionTreeClassifier(criterion="entropy")`` on the same
+  data (integer-coded features; scikit-learn makes binary splits, ID3 multiway ones), when
+  scikit-learn is installed (``pip install -e ".[bench]"``).
+
+Target: CS-ID3 under 5 ms per object at 10^4 examples x 72 features.
+
+Usage: ``python tools/bench_learners.py [--sizes 100 1000 10000 100000] [--objects 20]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+import numpy as np
+
+from cslearn.features import Feature, Kind
+from cslearn.framework import run_object
+from cslearn.learners import make_learner
+from cslearn.library import Example
+from cslearn.measures import get_measure
+from cslearn.probe import TableProbe
+from cslearn.tree import build_tree, count_nodes
+
+LABELS = [f"class-{k}" for k in range(6)]
+
+
+def make_features() -> list[Feature]:
+    feats = []
+    for i in range(24):
+        feats.append(Feature(f"bool{i}", Kind.BOOLEAN, cost=float(10 + i)))
+        feats.append(Feature(f"nom{i}", Kind.NOMINAL, cost=float(20 + i)))
+        feats.append(Feature(f"num{i}", Kind.NUMERIC, cost=float(30 + i), error=0.3, high=20.0))
+    return feats
+
+
+def make_data(n: int, feats: list[Feature], rng: np.random.Generator):
+    """Integer matrix (n x F) of values and their classes."""
+    cols = []
+    for f in feats:
+        if f.kind is Kind.BOOLEAN:
+            cols.append(rng.integers(0, 2, n))
+        elif f.kind is Kind.NOMINAL:
+            cols.append(rng.integers(0, 4, n))
+        else:
+            cols.append(rng.integers(0, 21, n))
+    x = np.stack(cols, axis=1)
+    y = (x[:, 0] * 3 + x[:, 1] + (x[:, 2] > 10) * 2 + x[:, 4]) % len(LABELS)
+    noise = rng.random(n) < 0.02
+    y[noise] = rng.integers(0, len(LABELS), noise.sum())
+    return x, y
+
+
+def to_values(row, feats, mask=None) -> dict:
+    out = {}
+    for j, f in enumerate(feats):
+        if mask is not None and not mask[j]:
+            continue
+        v = int(row[j])
+        out[f.name] = bool(v) if f.kind is Kind.BOOLEAN else (f"v{v}" if f.kind is Kind.NOMINAL else float(v))
+    return out
+
+
+class TimedProbe(TableProbe):
+    """A table probe that keeps the time spent inside it (to subtract from the loop)."""
+
+    spent = 0.0
+
+    def cost(self, feature):
+        t = time.perf_counter()
+        try:
+            return super().cost(feature)
+        finally:
+            TimedProbe.spent += time.perf_counter() - t
+
+    def measure(self, feature):
+        t = time.perf_counter()
+        try:
+            return super().measure(feature)
+        finally:
+            TimedProbe.spent += time.perf_counter() - t
+
+    def attempt(self, label):
+        t = time.perf_counter()
+        try:
+            return super().attempt(label)
+        finally:
+            TimedProbe.spent += time.perf_counter() - t
+
+
+def learner_ms(name, n, feats, x, y, partial, objects, rng, warmup=10) -> float:
+    learner = make_learner(name, feats)
+    mask = rng.random(x.shape) < 0.5 if partial else None
+    for i in range(n):
+        learner.library.add(Example(to_values(x[i], feats, None if mask is None else mask[i]), LABELS[y[i]]))
+    xt, yt = make_data(objects + warmup, feats, rng)
+    for i in range(warmup):  # not timed: a learner in use revisits its recent paths
+        run_object(learner, TimedProbe(feats, to_values(xt[i], feats), LABELS[yt[i]], LABELS))
+    TimedProbe.spent = 0.0
+    start = time.perf_counter()
+    for i in range(warmup, warmup + objects):
+        probe = TimedProbe(feats, to_values(xt[i], feats), LABELS[yt[i]], LABELS)
+        run_object(learner, probe, index=i + 1)
+    total = time.perf_counter() - start - TimedProbe.spent
+    return 1000.0 * total / objects
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[100, 1000, 10_000, 100_000])
+    ap.add_argument("--objects", type=int, default=50, help="timed objects per learner")
+    ap.add_argument("--warmup", type=int, default=10, help="untimed objects decided first")
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args(argv)
+    feats = make_features()
+    try:
+        from sklearn.tree import DecisionTreeClassifier
+    except ImportError:
+        DecisionTreeClassifier = None
+        print("scikit-learn not installed: no comparison (pip install -e '.[bench]')", file=sys.stderr)
+    print(f"{'examples':>9} {'cs-id3 ms/obj':>14} {'cs-ibl ms/obj':>14} {'id3 ms/obj':>11} "
+          f"{'id3 build s':>12} {'nodes':>7} {'sklearn s':>10} {'ratio':>7}")
+    for n in args.sizes:
+        rng = np.random.default_rng([args.seed, n])
+        x, y = make_data(n, feats, rng)
+        cs_id3 = learner_ms("cs-id3", n, feats, x, y, True, args.objects, rng, args.warmup)
+        cs_ibl = learner_ms("cs-ibl", n, feats, x, y, True, args.objects, rng, args.warmup)
+        id3 = learner_ms("id3", n, feats, x, y, False, args.objects, rng, args.warmup)
+        lib = make_learner("id3", feats).library
+        for i in range(n):
+            lib.add(Example(to_values(x[i], feats), LABELS[y[i]]))
+        t = time.perf_counter()
+        tree = build_tree(lib, get_measure("i"))
+        build = time.perf_counter() - t
+        sk, ratio = "-", "-"
+        if DecisionTreeClassifier is not None:
+            t = time.perf_counter()
+            DecisionTreeClassifier(criterion="entropy", random_state=0).fit(x, y)
+            sk_s = time.perf_counter() - t
+            sk, ratio = f"{sk_s:.4f}", f"{build / sk_s:.1f}"
+        print(f"{n:>9} {cs_id3:>14.2f} {cs_ibl:>14.2f} {id3:>11.2f} {build:>12.4f} "
+              f"{count_nodes(tree):>7} {sk:>10} {ratio:>7}", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
