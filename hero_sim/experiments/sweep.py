@@ -32,6 +32,7 @@ from __future__ import annotations
 import json
 import os
 import re
+import shutil
 import sys
 import threading
 import time
@@ -555,6 +556,8 @@ class Progress:
         with self._lock:
             text = self.line()
         if self.tty:
+            # Longer than the terminal, "\r" would redraw on a new line each time.
+            text = text[: max(20, shutil.get_terminal_size().columns - 1)]
             pad = max(0, self._width - len(text))
             self.stream.write("\r" + text + " " * pad)
             self._width = len(text)
