@@ -557,7 +557,10 @@ class Progress:
             text = self.line()
         if self.tty:
             # Longer than the terminal, "\r" would redraw on a new line each time.
-            text = text[: max(20, shutil.get_terminal_size().columns - 1)]
+            width = max(20, shutil.get_terminal_size().columns - 1)
+            if len(text) > width:
+                text = "sweep " + text.split("] ", 1)[-1]  # drop the bar, keep the counts
+            text = text[:width]
             pad = max(0, self._width - len(text))
             self.stream.write("\r" + text + " " * pad)
             self._width = len(text)
