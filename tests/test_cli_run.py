@@ -30,7 +30,7 @@ def test_simple_example_document(simple_doc):
 
 
 def test_json_to_stdout_and_tables_to_stderr(capsys):
-    assert main(["run", "--learner", "id3", "--json", "-", "--seed", "3"]) == 0
+    assert main(["run", "simple_example", "--learner", "id3", "--json", "-", "--seed", "3"]) == 0
     out, err = capsys.readouterr()
     doc = json.loads(out)
     assert doc["seed"] == 3 and list(doc["learners"]) == ["id3"]
@@ -54,7 +54,7 @@ def test_synthetic_grid_cells(tmp_path, capsys):
 
 @pytest.mark.parametrize("argv, words", [
     (["run", "nope"], "no such scenario"),
-    (["run", "--learner", "c4.5"], "unknown learner 'c4.5'"),
+    (["run", "simple_example", "--learner", "c4.5"], "unknown learner 'c4.5'"),
 ])
 def test_user_mistakes_exit_2_without_traceback(capsys, argv, words):
     assert main(argv) == 2

@@ -133,16 +133,34 @@ def paper_statements(cells: Sequence[dict]) -> list[dict]:
         "holds": len(fewest) == len(cells),
         "detail": f"{len(fewest)}/{len(cells)} cells",
     })
+    fig2 = _cell(cells, 4, 3)
+    if fig2 is not None:
+        e = {n: err(fig2, n) for n in ("id3", "ibl", "cs-id3", "cs-ibl")}
+        out.append({
+            "statement": "Figure 2 (4 irrelevant, condition 3): ID3 fewest errors, IBL second, "
+                         "CS-ID3 and CS-IBL behind",
+            "holds": e["id3"] < e["ibl"] < min(e["cs-id3"], e["cs-ibl"]),
+            "detail": ", ".join(f"{n} {v:.1f}" for n, v in e.items()),
+        })
+        f = {n: fig2["learners"][n]["features_per_example"] for n in ("id3", "ibl", "cs-id3", "cs-ibl")}
+        out.append({
+            "statement": "Figure 3: the CS methods measure far fewer features per example, "
+                         "CS-ID3 fewer than CS-IBL",
+            "holds": f["cs-id3"] < f["cs-ibl"] < min(f["id3"], f["ibl"]),
+            "detail": ", ".join(f"{n} {v:.2f}" for n, v in f.items()),
+        })
+    figure_cells = [c for c in cells if c["irrelevant"] == 4 or c["cost_condition"] == 3] or list(cells)
     ratios = []
-    for c in cells:
+    for c in figure_cells:
         cs = max(c["learners"][n]["avg_cost"] for n in ("cs-id3", "cs-ibl"))
         full = min(c["learners"][n]["avg_cost"] for n in ("id3", "ibl"))
         ratios.append(full / cs if cs else float("inf"))
     out.append({
-        "statement": "CS-ID3 and CS-IBL are far cheaper per example than ID3 and IBL",
+        "statement": "CS-ID3 and CS-IBL are far cheaper per example than ID3 and IBL "
+                     "(figures 4 and 6: 4 irrelevant features, or condition 3)",
         "holds": min(ratios) >= 2.0,
-        "detail": f"ID3/IBL cost at least {min(ratios):.1f}x the CS methods' in every cell "
-                  f"(median {float(np.median(ratios)):.1f}x)",
+        "detail": f"ID3/IBL cost at least {min(ratios):.1f}x the CS methods' in those "
+                  f"{len(figure_cells)} cells (median {float(np.median(ratios)):.1f}x)",
     })
     gaps = []
     for c in cells:
