@@ -174,6 +174,7 @@ def test_noisy_measurements_stay_within_table_4_errors():
     boolean features agree with the noise-free value as often."""
     rng = np.random.default_rng(2026)
     ok = {"1deg": [], "5deg": [], "scan": [], "bool": []}
+    differs = []
     for slug, d, t, procs in NOISE_CASES:
         for name in procs:
             clean = measure(slug, name, d, t)
@@ -186,10 +187,11 @@ def test_noisy_measurements_stay_within_table_4_errors():
                     else:
                         kind = "scan" if "Scan" in name else ("5deg" if name.endswith("5") else "1deg")
                         ok[kind].append(abs(noisy[k] - v) <= err + 1e-9)
+                        differs.append(noisy[k] != v)
     rates = {k: float(np.mean(v)) for k, v in ok.items()}
     assert all(r >= 0.95 for r in rates.values()), rates
-    # ... and the noise is real: not every noisy value equals the noise-free one.
-    assert rates["scan"] < 1.0 or rates["1deg"] < 1.0
+    # ... and the noise is real: most noisy values differ from the noise-free one.
+    assert np.mean(differs) > 0.5
 
 
 def test_same_seed_same_values_and_pings_come_from_the_arm():
