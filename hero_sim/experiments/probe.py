@@ -22,6 +22,7 @@ up front; with sensing noise on, every measurement ray-casts afresh.
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
@@ -142,7 +143,9 @@ class RobotEnvironment:
 
             self.frames = FrameEmitter(observer)
         self.clock = 0.0  # the run's simulated time (s): every charged second advances it
-        self.timing = {"physics": 0.0, "raycast": 0.0}
+        # Wall seconds spent in grasp physics and in ray casting (sonar, vision).
+        # ("probe": all time inside the probe's methods, physics and ray casts included.)
+        self.timing = {"physics": 0.0, "raycast": 0.0, "probe": 0.0}
 
     # ------------------------------------------------------------------ worlds and memos
     def world(self, slug: str):
@@ -161,7 +164,9 @@ class RobotEnvironment:
         if s is None:
             from hero_sim.senses import vision
 
+            t0 = time.perf_counter()
             s = vision.observe(self.world(slug))
+            self.timing["raycast"] += time.perf_counter() - t0
             self._sightings[slug] = s
         return s
 
@@ -196,8 +201,10 @@ class RobotEnvironment:
         from hero_sim.senses import procedures
 
         world = self.world(slug)
+        t0 = time.perf_counter()
         result = procedures.run_procedure(world, group, self.sighting(slug), rng=rng,
                                           noise=self.noise)
+        self.timing["raycast"] += time.perf_counter() - t0
         values = dict(result.values)
         if not self.noise:
             k.sensed.setdefault(group, values)
@@ -208,7 +215,9 @@ class RobotEnvironment:
         k = self.known(slug)
         rec = k.grasps.get((procedure, theta))
         if rec is None:
+            t0 = time.perf_counter()
             out = self.referee().attempt(self.objects[slug], procedure, theta)
+            self.timing["physics"] += time.perf_counter() - t0
             rec = GraspRecord(success=bool(out.success), cause=str(out.cause))
             k.grasps[(procedure, theta)] = rec
         return rec
@@ -305,13 +314,24 @@ class RobotProbe:
 
     # ------------------------------------------------------------------ Probe
     def cost(self, feature: str) -> float:
+        t0 = time.perf_counter()
         f = self._by_name[feature]
         if f.group_key in self._paid:
-            return 0.0
-        target, _ = self._sensing_target(f)
-        return float(f.cost) + self._move_seconds(target)
+            c = 0.0
+        else:
+            target, _ = self._sensing_target(f)
+            c = float(f.cost) + self._move_seconds(target)
+        self.env.timing["probe"] += time.perf_counter() - t0
+        return c
 
     def measure(self, feature: str) -> Measurement:
+        t0 = time.perf_counter()
+        try:
+            return self._measure(feature)
+        finally:
+            self.env.timing["probe"] += time.perf_counter() - t0
+
+    def _measure(self, feature: str) -> Measurement:
         f = self._by_name[feature]
         group = f.group_key
         if group in self._paid:
@@ -343,6 +363,13 @@ class RobotProbe:
             revealed={k: v for k, v in values.items() if k != feature}))
 
     def attempt(self, label: str) -> Attempt:
+        t0 = time.perf_counter()
+        try:
+            return self._attempt(label)
+        finally:
+            self.env.timing["probe"] += time.perf_counter() - t0
+
+    def _attempt(self, label: str) -> Attempt:
         procedure, theta = parse_grasp_label(label)
         charge = self.env.grasp_costs != "ignore"
         self.attempts_made += 1

@@ -193,6 +193,7 @@ def execute_run(spec: RunSpec, observer: ev.Observer | None = None) -> dict:
         if recorder is not None:
             recorder.close()
     out["wall_seconds"] = time.perf_counter() - t0
+    out["timing"] = dict(env.timing)
     if spec.record_path:
         out["recording"] = spec.record_path
     return out
@@ -452,10 +453,11 @@ def format_robot(doc: dict, scenario: RobotScenario) -> str:
     if "all_features_cost" in doc:
         lines.append(f"Measuring every feature would cost {_fmt(doc['all_features_cost'])} s per object "
                      f"({doc['all_features_cost'] / 60:.0f} min; paper: over 90 min)")
-    for n, b in blocks.items():
-        if b.get("asymptotic_avg_cost") is not None:
-            lines.append(f"After convergence {n} pays {_fmt(b['asymptotic_avg_cost'])} s per object "
-                         f"({b['asymptotic_avg_cost'] / 60:.1f} min; paper CS-HERO: 12 min)")
+    after = [f"{n} {_fmt(b['asymptotic_avg_cost'])} s ({b['asymptotic_avg_cost'] / 60:.1f} min)"
+             for n, b in blocks.items() if b.get("asymptotic_avg_cost") is not None]
+    if after:
+        lines.append("Average cost per object after convergence: " + ", ".join(after)
+                     + (" (paper, CS-HERO: 12 min)" if scenario.test else ""))
     w = doc.get("wall_seconds", {})
     if w:
         lines.append(f"wall time {w.get('total', 0):.1f} s (physics prepared up front in "
