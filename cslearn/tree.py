@@ -32,13 +32,26 @@ import numpy as np
 
 from .features import Value
 from .library import UNKNOWN, UNSEEN, Library, majority
-from .measures import TIE_TOLERANCE, Measure, choose
+from .measures import GAIN_EPS, TIE_TOLERANCE, Measure, choose
 
 CostFn = Callable[[str], float]
 
 
+_XLOGX = np.zeros(1)  # n * log2(n) for integer n, grown on demand
+
+
 def _xlogx(c: np.ndarray) -> np.ndarray:
-    c = np.asarray(c, float)
+    """c * log2(c) (0 for 0); counts are integers, so a lookup table serves them."""
+    global _XLOGX
+    c = np.asarray(c)
+    if c.dtype.kind in "iu" and c.size:
+        top = int(c.max())
+        if top >= _XLOGX.size:
+            n = np.arange(max(top + 1, 2 * _XLOGX.size), dtype=float)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                _XLOGX = np.where(n > 0, n * np.log2(np.maximum(n, 1)), 0.0)
+        return _XLOGX[c]
+    c = c.astype(float)
     out = np.zeros_like(c)
     pos = c > 0
     out[pos] = c[pos] * np.log2(c[pos])
@@ -180,7 +193,7 @@ def node_step(
     idx: np.ndarray,
     candidates: np.ndarray,
     measure: Measure,
-    costs: np.ndarray,
+    costs: np.ndarray | Callable[[np.ndarray], np.ndarray],
     tolerance: float = TIE_TOLERANCE,
     preferred: int | None = None,
     gain_values: np.ndarray | None = None,
@@ -189,6 +202,8 @@ def node_step(
 
     ``preferred`` is the column this node tested before (it wins ties, see ``choose``);
     ``gain_values`` the candidates' gains when already known (from a :class:`CountCache`).
+    ``costs`` may be a function of the mask of candidates with I > 0 returning their
+    costs (the others are never selected), so a probe is asked only what matters.
     """
     if idx.size == 0:
         return Step(None, None)
@@ -196,6 +211,11 @@ def node_step(
     if (labels == labels[0]).all() or candidates.size == 0:
         return Step(majority(library, idx), None)
     g = gains(library, idx, candidates) if gain_values is None else gain_values
+    if callable(costs):
+        costs_fn, positive = costs, g > GAIN_EPS
+        costs = np.full(g.size, np.inf)
+        if positive.any():
+            costs[positive] = costs_fn(positive)
     pref = None
     if preferred is not None:
         hit = np.flatnonzero(candidates == preferred)

@@ -77,31 +77,23 @@ def to_values(row, feats, mask=None) -> dict:
     return out
 
 
+def _timed(method):
+    def wrapper(self, *args):
+        t = time.perf_counter()
+        try:
+            return method(self, *args)
+        finally:
+            TimedProbe.spent += time.perf_counter() - t
+    return wrapper
+
+
 class TimedProbe(TableProbe):
     """A table probe that keeps the time spent inside it (to subtract from the loop)."""
 
     spent = 0.0
-
-    def cost(self, feature):
-        t = time.perf_counter()
-        try:
-            return super().cost(feature)
-        finally:
-            TimedProbe.spent += time.perf_counter() - t
-
-    def measure(self, feature):
-        t = time.perf_counter()
-        try:
-            return super().measure(feature)
-        finally:
-            TimedProbe.spent += time.perf_counter() - t
-
-    def attempt(self, label):
-        t = time.perf_counter()
-        try:
-            return super().attempt(label)
-        finally:
-            TimedProbe.spent += time.perf_counter() - t
+    cost = _timed(TableProbe.cost)
+    measure = _timed(TableProbe.measure)
+    attempt = _timed(TableProbe.attempt)
 
 
 def learner_ms(name, n, feats, x, y, partial, objects, rng, warmup=10) -> float:

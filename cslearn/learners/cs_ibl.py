@@ -23,16 +23,16 @@ P_ij is the fraction of saved examples knowing F_j whose value matches example i
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
 from ..features import Feature
-from ..framework import Learner, ObjectState
-from .distance import IncrementalDistances, distances, nearest_class
+from ..framework import ObjectState
+from .distance import InstanceLearner, IncrementalDistances, distances, nearest_class
 
 
-class CSIBL(Learner):
+class CSIBL(InstanceLearner):
     """CS-IBL with match distance ``d`` and discrimination distance ``c`` (both 0: the
     most cost-sensitive version, as in section 2.3)."""
 
@@ -158,11 +158,3 @@ class CSIBL(Learner):
         row = lib.codes[closest]
         theirs = [f for j, f in enumerate(self.features) if row[j] >= 0]
         return state.cheapest(theirs) or state.cheapest(self.features)
-
-    def update(self, state: ObjectState, error: bool) -> bool:
-        if error:
-            self.library.add(self.new_example(state))
-        return error
-
-    def description(self) -> Hashable:
-        return len(self.library)  # the library only grows, so its size identifies it

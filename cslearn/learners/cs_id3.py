@@ -89,7 +89,11 @@ class CSID3(Learner):
         if node["leaf"]:
             return majority(self.library, node["idx"])
         cand = node["cand"]
-        costs = np.array([state.cost(self.features[j].name) for j in cand], float)
+
+        def costs(positive: np.ndarray) -> np.ndarray:
+            # Asked now (costs depend on state), and only for features that could be chosen.
+            return np.array([state.cost(self.features[j].name) for j in cand[positive]], float)
+
         # After a failure the library differs (classes excluded): no memory of tests there.
         memory = self.memory if not state.excluded else {}
         lib = self.library

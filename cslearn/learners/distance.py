@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..features import Value
+from ..framework import Learner, ObjectState
 from ..library import Library
 
 
@@ -85,3 +86,19 @@ def nearest_class(library: Library, idx: np.ndarray, dist: np.ndarray) -> str | 
     near = idx[dist <= dist.min() + 1e-12]
     counts = np.bincount(library.labels[near], minlength=len(library.classes))
     return min(library.classes[k] for k in np.flatnonzero(counts == counts.max()))
+
+
+class InstanceLearner(Learner):
+    """Library updating shared by IBL and CS-IBL: save only mispredicted examples.
+
+    The description compared for convergence is the library; it only grows, so its size
+    identifies it.
+    """
+
+    def update(self, state: ObjectState, error: bool) -> bool:
+        if error:
+            self.library.add(self.new_example(state))
+        return error
+
+    def description(self):
+        return len(self.library)

@@ -7,13 +7,11 @@ and saves only the examples it mispredicted.
 
 from __future__ import annotations
 
-from collections.abc import Hashable
-
-from ..framework import Learner, ObjectState
-from .distance import distances, nearest_class
+from ..framework import ObjectState
+from .distance import InstanceLearner, distances, nearest_class
 
 
-class IBL(Learner):
+class IBL(InstanceLearner):
     """IBL over the learner's features (no parameters)."""
 
     name = "ibl"
@@ -33,11 +31,3 @@ class IBL(Learner):
 
     def discriminate(self, state: ObjectState, error: bool) -> str | None:
         return None  # every feature is known already
-
-    def update(self, state: ObjectState, error: bool) -> bool:
-        if error:
-            self.library.add(self.new_example(state))
-        return error
-
-    def description(self) -> Hashable:
-        return len(self.library)  # the library only grows, so its size identifies it
