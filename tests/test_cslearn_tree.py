@@ -76,3 +76,30 @@ def test_signature_is_canonical_and_sees_changes():
     assert signature(build_tree(a, tan)) == signature(build_tree(b, tan))
     a.add(Example({"c1": True, "c2": False, "dear": True}, "p"))
     assert signature(build_tree(a, tan)) != signature(build_tree(b, tan))
+
+
+def test_no_matching_branch_follows_unknown_examples_or_nearest_value():
+    feats = [Feature("h", Kind.NUMERIC, 1.0, error=0.5, high=20)]
+    lib = Library(feats, [Example({"h": 4.0}, "small"), Example({"h": 8.0}, "tall"),
+                          Example({"h": 8.3}, "tall"), Example({}, "any")])
+    tree = build_tree(lib, tan)
+    assert tree.feature == "h" and len(tree.branches) == 2  # 8.0 and 8.3 merged
+    probe = lambda v: TableProbe(feats, {"h": v}, "tall", ["any", "small", "tall"])  # noqa: E731
+    assert classify(tree, lib, probe(8.6))[0] == "tall"  # within error of the merged branch
+    assert classify(tree, lib, probe(12.0))[0] == "any"  # no branch: the unknown examples
+    assert classify(tree, lib, probe(12.0), fallback="nearest")[0] == "tall"
+    assert classify(tree, lib, probe(5.0), fallback="nearest")[0] == "small"
+
+
+def test_cs_id3_lazy_path_uses_the_same_fallbacks():
+    from cslearn.framework import run_object
+    from cslearn.learners import make_learner
+
+    feats = [Feature("h", Kind.NUMERIC, 1.0, error=0.5, high=20)]
+    rows = [({"h": 4.0}, "small"), ({"h": 8.0}, "tall"), ({"h": 8.3}, "tall"), ({}, "any")]
+    for fallback, want in (("unknown", "any"), ("nearest", "tall")):
+        learner = make_learner("cs-id3", feats, fallback=fallback)
+        for v, c in rows:
+            learner.library.add(Example(v, c))
+        rec = run_object(learner, TableProbe(feats, {"h": 12.0}, "tall", ["any", "small", "tall"]))
+        assert rec.predicted == want
