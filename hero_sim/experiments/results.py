@@ -126,6 +126,8 @@ def _fmt(v, digits: int = 1) -> str:
     if v is None:
         return "-"
     if isinstance(v, float) and math.isfinite(v):
+        if v.is_integer() and abs(v) < 1e15:
+            return str(int(v))  # counts and whole costs read better without decimals
         return f"{v:.{digits}f}"
     return str(v)
 
