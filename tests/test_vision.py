@@ -50,6 +50,7 @@ def test_images_label_object_and_robot():
     assert (s.room.labels == vision.ROBOT).sum() > 0
     assert s.robot_pose == (-1.0, 0.0, 0.0)
     assert s.window.heights.max() == pytest.approx(4 * 0.0254, abs=1e-4)
+    assert vision.room_image(toy_scene.box(4, 4, 4)).heights.shape == s.room.heights.shape
 
 
 def test_no_object_is_a_clear_error():

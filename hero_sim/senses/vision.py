@@ -283,3 +283,15 @@ def _major_axis(rel: np.ndarray, w: np.ndarray) -> np.ndarray:
     if abs(plus - minus) <= HALF_TIE * (plus + minus):
         return u if u[0] > 0 or (u[0] == 0 and u[1] > 0) else -u
     return u if plus > minus else -u
+
+
+def room_image(world) -> Image:
+    """The coarse overhead image of the whole room (for recording and viewers).
+
+    ``image.heights`` is a 2-D array of heights above the floor (m); ``image.labels``
+    marks object (1) and robot (2) pixels. Row index grows with world y.
+    """
+    import mujoco
+
+    mujoco.mj_kinematics(world.model, world.data)
+    return take_image(world.model, world.data, (0.0, 0.0), ROOM_HALF, ROOM_PIXEL)
