@@ -189,8 +189,8 @@ def _geom_kinds(model) -> np.ndarray:
         b = int(model.geom_bodyid[g])
         if b in robot_bodies:
             kinds[g] = ROBOT
-        elif b != 0 and model.body_weldid[b] != 0:
-            kinds[g] = OBJECT  # a movable body that is not the robot: an object candidate
+        elif b != 0 and model.body_dofnum[model.body_rootid[b]] > 0:
+            kinds[g] = OBJECT  # on a movable body that is not the robot: an object candidate
     return kinds
 
 
