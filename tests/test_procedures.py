@@ -121,8 +121,8 @@ def test_scans_measure_true_extents_within_half_an_inch(slug):
 TOP_HOLE = {
     True: ["coffee-cup-8oz", "tumbler-16oz-upright", "tumbler-20oz-upright", "tumbler-32oz-upright",
            "open-box-lying-up", "magazine-box-upright-up"],
-    False: ["soda-can-upright", "soda-can-lying", "tennis-can-lying", "soda-bottle-upright", "soda-bottle-lying",
-            "closed-box-11x9x12", "closed-box-2x2x2", "closed-box-10x10x10", "tumbler-20oz-upside-down"],
+    False: ["soda-can-upright", "soda-can-lying", "tennis-can-upright", "tennis-can-lying",
+            "soda-bottle-upright", "soda-bottle-lying", "closed-box-11x9x12", "closed-box-2x2x2", "closed-box-10x10x10", "tumbler-20oz-upside-down"],
 }
 
 
