@@ -122,7 +122,8 @@ TOP_HOLE = {
     True: ["coffee-cup-8oz", "tumbler-16oz-upright", "tumbler-20oz-upright", "tumbler-32oz-upright",
            "open-box-lying-up", "magazine-box-upright-up"],
     False: ["soda-can-upright", "soda-can-lying", "tennis-can-upright", "tennis-can-lying",
-            "soda-bottle-upright", "soda-bottle-lying", "closed-box-11x9x12", "closed-box-2x2x2", "closed-box-10x10x10", "tumbler-20oz-upside-down"],
+            "soda-bottle-upright", "soda-bottle-lying", "closed-box-11x9x12", "closed-box-2x2x2",
+            "closed-box-10x10x10", "tumbler-20oz-upside-down"],
 }
 
 

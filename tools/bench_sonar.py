@@ -76,8 +76,8 @@ def main() -> None:
     t_loop = time.perf_counter() - t0
     n = len(rays) * n_pings
     print(f"\nRays per second ({len(rays)} rays per ping, {n_pings} pings, {args.object}):")
-    print(f"  sonar.ping (one mj_multiRay, noise on): {n / t_ping:12,.0f} rays/s  ({t_ping / n_pings * 1e6:.1f} us/ping)")
-    print(f"  Python loop of mj_ray (no noise/gates): {n / t_loop:12,.0f} rays/s  ({t_loop / n_pings * 1e6:.1f} us/ping)")
+    for label, t in (("sonar.ping (one mj_multiRay, noise on)", t_ping), ("Python loop of mj_ray (no noise/gates)", t_loop)):
+        print(f"  {label}: {n / t:12,.0f} rays/s  ({t / n_pings * 1e6:.1f} us/ping)")
     print(f"  speed-up: {t_loop / t_ping:.1f}x")
 
     best, med = _best_and_median(lambda: vision.observe(world), max(3, args.repeats // 4))
