@@ -11,40 +11,48 @@ sighting (centre, axis, near faces) and the pings.
 How each procedure derives its features (heights above the floor, in inches):
 
 * ``H-Sweep-1`` / ``H-Sweep-5`` -> ``Width-Degree-1`` / ``-5``: the sonar, 1 in above the
-  floor with its beam horizontal, turns about its own origin in 1 deg (5 deg) steps, out
-  from the direction of the object centre to each side until ``GAP_DEG`` of pings in a
-  row hear no object. A ping "hears the object" when its echo is nearer than the range
-  gate (the far side of the silhouette plus 2 in). The feature is the angular extent of
-  the run of object pings, ``(last - first) + step``: the object's angular width plus
-  the beam's systematic widening (:data:`SWEEP_WIDENING_DEG`, two half-angles).
+  floor with its beam level, turns in 1 deg (5 deg) steps out from the direction of the
+  object centre to each side until ``GAP_DEG`` (3 deg, at least 2 pings) of pings in a
+  row hear no object. The arm holds still during a sweep (one positioning error per
+  sweep); each ping is still posed through ``pose_sonar``. A ping "hears the object"
+  when its echo is nearer than the range gate (the far side of the silhouette plus
+  2 in). Object pings less than ``GAP_DEG`` apart form one run (a lost ping does not
+  split the object); the feature is the extent of the run through the start,
+  ``(last - first) + step``: the object's angular width plus the beam's systematic
+  widening (:data:`SWEEP_WIDENING_DEG`, two half-angles).
 * ``V-Sweep-1`` / ``-5`` -> ``Height-Degree-1`` / ``-5``: from the same spot, the beam
-  tilts up from horizontal in 1 deg (5 deg) steps until ``GAP_DEG`` without the object;
-  the feature is the elevation extent of the object pings (range gate divided by the
+  tilts up from level in 1 deg (5 deg) steps until ``GAP_DEG`` without the object; the
+  feature is the elevation extent of the object pings (the range gate is divided by the
   cosine of the tilt).
 * ``S-Sweep-1`` -> ``Depth-Degree-1``: the sonar is raised to 18 in (above every catalog
   object by more than the minimum range) at the 6 in position and tilts from straight
-  down toward the object in 1 deg steps, up to 10 deg below horizontal. A ping hears the
-  object when its echo is nearer than the floor would be along the steepest ray of the
-  beam (with 2 sigma of beam-edge jitter and 0.3 in to spare). The feature is the
-  angular extent of those pings: how deep the object reaches away from the sensor, as an
-  angle.
-* ``H-Scan-0.3`` -> ``Width``, ``Front-Hole?``: the sonar, beam horizontal toward the
-  object, steps sideways across the silhouette (plus 1.5 in each side) in 0.3 in steps,
-  in rows 1 in apart starting 1 in above the floor, until a row hears nothing. A row's
-  width is its object-ping extent ``(last - first) + 0.3`` minus the beam's footprint
-  ``2 r tan(half-angle)`` at the edge pings' range ``r``; ``Width`` is the widest row
-  (a tapered cup is widest at its rim). ``Front-Hole?``: some row has at least two
-  pings whose echo is more than ``HOLE_DEPTH_IN`` deeper than nearer echoes on *both*
-  sides in that row -- the beam went into an opening framed by walls.
+  down toward the object in 1 deg steps, up to 10 deg below level (no early stop). A
+  ping hears the object when its echo is nearer than the floor could be along the
+  steepest ray of a beam 3 sigma wider than nominal, with 0.5 in to spare. The feature
+  is the extent of the longest run of such pings: how deep the object reaches away
+  from the sensor, as an angle.
+* ``H-Scan-0.3`` -> ``Width``, ``Front-Hole?``: the sonar, beam level toward the object,
+  steps sideways across the silhouette (plus 1.5 in each side) in 0.3 in steps -- each
+  step a new arm position -- in rows 1 in apart from 1 in above the floor until a row
+  hears nothing. In each row the object spans from the first to the last run of at
+  least two echoing pings (a lone echo past an edge is a beam that jittered wide). A
+  row's width is that span ``(last - first) + 0.3`` less the beam's footprint
+  ``2 r sin(half-angle)`` at the edge pings' range ``r``; ``Width`` is the widest row (a
+  tapered cup is widest at its rim). ``Front-Hole?``: some row below the top row has at
+  least two pings whose echo is more than ``HOLE_DEPTH_IN`` (1 in) deeper than nearer
+  echoes on *both* sides in that row -- the beam went into an opening framed by walls.
+  (The top row is no evidence: a beam just over an open cup's near rim sees its far
+  inside wall.)
 * ``D-Scan-0.3`` -> ``Height``, ``Depth``, ``Top-Hole?``: a survey pass with the beam
   pointing down from 24 in, in 1 in steps along the line through the centre at
-  ``theta``, finds the top; the scan pass then steps in 0.3 in along that line and along
-  parallel lines 1 in apart (out to each side until a line sees nothing), 6 in above the
-  surveyed top, from 2 in before the near face to 2 in past the far face. ``Height`` is
-  the highest echo (sonar height minus range); ``Depth`` the widest line's extent of
-  pings echoing from more than 0.3 in above the floor, less the beam footprint as for
-  ``Width``; ``Top-Hole?`` the dip test of ``Front-Hole?`` on some line (the rim frames
-  an opening; the inside bottom is more than 1 in deeper).
+  ``theta``, finds the top (a cup's rim hides its inside from that high); the scan pass
+  then steps in 0.3 in along that line and along parallel lines 1 in apart (out to each
+  side until a line sees nothing), 6 in above the surveyed top, from 2 in before the
+  near face to 2 in past the far face. ``Height`` is the highest echo (sonar height
+  minus range); ``Depth`` the widest line's span of pings echoing from more than 0.3 in
+  above the floor, less the beam footprint as for ``Width``; ``Top-Hole?`` the dip test
+  of ``Front-Hole?`` on a line at least 1 in inside the silhouette's sides (a line just
+  past a lying cup's rim looks over the thin rim into its mouth).
 
 Costs are Table 4's durations; moving to the position is priced by
 :mod:`hero_sim.hands.motion`.
