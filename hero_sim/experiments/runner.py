@@ -279,27 +279,63 @@ def _test_phase(spec: RunSpec, env: RobotEnvironment, learner) -> dict:
             "count": n, "avg_cost": float(np.mean(costs)) if costs else None}
 
 
-def compare_trees(spec: RunSpec, env: RobotEnvironment, learner) -> dict:
-    """Average execution cost of the full tree built with I^2/C against I alone.
+#: Candidate orders the tree comparison averages over (see :func:`compare_trees`).
+TREE_ORDERS = 8
 
-    Both trees are built from the same saved descriptions (the learner's library after
-    training); each classifies every training object once through a fresh probe from the
-    run's start pose, paying sensing and moving costs.
+
+def compare_trees(spec: RunSpec, env: RobotEnvironment, learner) -> dict:
+    """Average execution cost of full trees built with I^2/C against I alone.
+
+    Two sets of descriptions, each used by both measures:
+
+    * ``"library"``: the descriptions the learner saved while training;
+    * ``"complete"``: one complete description (all 72 features) of every training object,
+      as brute-force ID3 would collect it, labelled with the class the learner learned for
+      that object.
+
+    Each tree classifies every training object once through a fresh probe from the run's
+    start pose, paying sensing and moving costs. Many position-dependent features carry the
+    same information (a Height seen from 0 or from 90 deg) and a tree breaks such ties by
+    candidate order; so that declaration order (which knows nothing of costs) decides
+    neither tree, both are built over the same ``TREE_ORDERS`` random candidate orders and
+    their costs averaged. These are batch trees, so the best score wins outright (no tie
+    tolerance: the learner's tolerance only keeps an incremental tree from flapping).
     """
+    from cslearn.framework import ObjectRecord, ObjectState
+    from cslearn.library import Example, Library
     from cslearn.measures import get_measure
     from cslearn.tree import build_tree, tree_cost
 
-    lib = learner.library
-    # Build with the costs seen from the start pose of a representative object.
     slugs = list(dict.fromkeys(spec.scenario.training))
-    start_probe = RobotProbe(env, slugs[0], spec.start, np.random.default_rng(0))
-    out = {}
-    for label, name in (("i2/c", "i2/c"), ("i", "i")):
-        tree = build_tree(lib, get_measure(name), cost_fn=start_probe.cost)
-        probes = (RobotProbe(env, s, spec.start, np.random.default_rng([spec.seed, 4, k]))
-                  for k, s in enumerate(slugs))
-        out[label] = tree_cost(tree, lib, probes, fallback="nearest")
-    out["reduction"] = (1.0 - out["i2/c"] / out["i"]) if out["i"] else None
+    learned = {e.name: e.label for e in learner.library.examples if e.label}
+    complete = Library(env.features)
+    for j, slug in enumerate(slugs):
+        p = RobotProbe(env, slug, spec.start, np.random.default_rng([spec.seed, 7, j]))
+        state = ObjectState(p, ObjectRecord(index=0, name=slug))
+        while (f := state.next_of_all(env.features)) is not None:
+            state.measure(f)
+        if slug in learned:
+            complete.add(Example(values=dict(state.values), label=learned[slug], name=slug))
+
+    names = [f.name for f in env.features]
+    rng = np.random.default_rng([spec.seed, 6, spec.order_index, spec.start_index])
+    orders = [list(rng.permutation(names)) for _ in range(TREE_ORDERS)]
+    out: dict = {}
+    for which, lib in (("library", learner.library), ("complete", complete)):
+        res = {}
+        for measure in ("i2/c", "i"):
+            costs = []
+            for k, candidates in enumerate(orders):
+                start = RobotProbe(env, slugs[0], spec.start, np.random.default_rng(0))
+                tree = build_tree(lib, get_measure(measure), cost_fn=start.cost,
+                                  candidates=candidates, tolerance=0.0)
+                probes = (RobotProbe(env, s, spec.start,
+                                     np.random.default_rng([spec.seed, 4, k, j]))
+                          for j, s in enumerate(slugs))
+                costs.append(tree_cost(tree, lib, probes, fallback="nearest"))
+            res[measure] = float(np.mean(costs))
+        res["reduction"] = (1.0 - res["i2/c"] / res["i"]) if res["i"] else None
+        out[which] = res
     return out
 
 
@@ -342,7 +378,9 @@ def _block(results: Sequence[dict]) -> dict:
         }
     trees = [r["trees"] for r in results if "trees" in r]
     if trees:
-        block["trees"] = {k: _mean([t[k] for t in trees]) for k in ("i2/c", "i", "reduction")}
+        block["trees"] = {which: {k: _mean([t[which][k] for t in trees])
+                                  for k in ("i2/c", "i", "reduction")}
+                          for which in trees[0]}
     return block
 
 
@@ -445,10 +483,11 @@ def format_robot(doc: dict, scenario: RobotScenario) -> str:
             for o in t["objects"][: t["count"]]:
                 mark = "ok" if o["first_attempt_success"] else ("recovered" if o["success"] else "FAILED")
                 lines.append(f"    {o['object']:<30} {mark:<10} {' -> '.join(o['attempts'])}")
-        if "trees" in b:
-            tr = b["trees"]
-            lines.append(f"Trees on the same descriptions ({n}): I^2/C {_fmt(tr['i2/c'])} s, "
-                         f"I only {_fmt(tr['i'])} s per object: {_fmt(100 * (tr['reduction'] or 0), 0)}% "
+        for which, tr in b.get("trees", {}).items():
+            what = ("the descriptions it saved" if which == "library"
+                    else "complete descriptions of the training objects")
+            lines.append(f"Trees on {what} ({n}): I^2/C {_fmt(tr['i2/c'])} s, I only "
+                         f"{_fmt(tr['i'])} s per object: {_fmt(100 * (tr['reduction'] or 0), 0)}% "
                          f"cheaper (paper: at least 30%)")
     if "all_features_cost" in doc:
         lines.append(f"Measuring every feature would cost {_fmt(doc['all_features_cost'])} s per object "

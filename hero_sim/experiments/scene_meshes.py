@@ -2,8 +2,8 @@
 the bodies' poses at one instant.
 
 Only read from the model; nothing here changes the simulation. Primitive geoms (boxes,
-cylinders, capsules, spheres) are tessellated with trimesh; mesh geoms use the compiled
-vertices. Vertices are expressed in their body's frame, so a recording moves them with
+cylinders, capsules, spheres) are tessellated here with numpy (cheap: a recorded run pays
+it once); mesh geoms use the compiled vertices. Vertices are expressed in their body's frame, so a recording moves them with
 the body's transform.
 """
 
@@ -45,34 +45,62 @@ def body_names(model, ids) -> list[str]:
     return [model.body(b).name or f"body{b}" for b in ids]
 
 
-def _primitive(model, g: int):
-    import trimesh
+def _box(half) -> tuple[np.ndarray, np.ndarray]:
+    v = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float) * half
+    f = np.array([[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
+                  [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]])
+    return v, f
 
+
+def _lathe(profile: np.ndarray, n: int = 20) -> tuple[np.ndarray, np.ndarray]:
+    """A surface of revolution about z from ``profile`` rows (radius, z), bottom to top."""
+    a = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    ring = np.column_stack([np.cos(a), np.sin(a)])
+    verts = [np.column_stack([r * ring, np.full(n, z)]) for r, z in profile]
+    v = np.vstack(verts + [[[0, 0, profile[0][1]]], [[0, 0, profile[-1][1]]]])
+    faces = []
+    for k in range(len(profile) - 1):
+        for i in range(n):
+            a0, a1 = k * n + i, k * n + (i + 1) % n
+            b0, b1 = a0 + n, a1 + n
+            faces += [[a0, a1, b1], [a0, b1, b0]]
+    bottom, top, last = len(v) - 2, len(v) - 1, (len(profile) - 1) * n
+    for i in range(n):
+        faces += [[bottom, (i + 1) % n, i], [top, last + i, last + (i + 1) % n]]
+    return v, np.array(faces)
+
+
+def _sphere_profile(radius: float, z0: float, z1: float, k: int = 5) -> list:
+    """Rows of a capsule: a hemisphere below z0, a cylinder z0..z1, a hemisphere above."""
+    low = [(radius * np.sin(t), z0 - radius * np.cos(t)) for t in np.linspace(0.2, np.pi / 2, k)]
+    high = [(radius * np.cos(t), z1 + radius * np.sin(t)) for t in np.linspace(0, np.pi / 2 - 0.2, k)]
+    return low + high
+
+
+def _primitive(model, g: int):
+    """(vertices, faces) of geom ``g`` in its own frame, or None for unsupported types."""
     t, size = int(model.geom_type[g]), model.geom_size[g]
     T = mujoco.mjtGeom
     if t == T.mjGEOM_BOX:
-        m = trimesh.creation.box(extents=2 * size[:3])
-    elif t == T.mjGEOM_CYLINDER:
-        m = trimesh.creation.cylinder(radius=size[0], height=2 * size[1], sections=20)
-    elif t == T.mjGEOM_CAPSULE:
-        m = trimesh.creation.capsule(height=2 * size[1], radius=size[0], count=[10, 10])
-    elif t == T.mjGEOM_SPHERE:
-        m = trimesh.creation.icosphere(subdivisions=1, radius=size[0])
-    elif t == T.mjGEOM_ELLIPSOID:
-        m = trimesh.creation.icosphere(subdivisions=1, radius=1.0)
-        m.apply_scale(size[:3])
-    elif t == T.mjGEOM_PLANE:
+        return _box(size[:3])
+    if t == T.mjGEOM_CYLINDER:
+        return _lathe(np.array([[size[0], -size[1]], [size[0], size[1]]]))
+    if t == T.mjGEOM_CAPSULE:
+        return _lathe(np.array(_sphere_profile(size[0], -size[1], size[1])))
+    if t in (T.mjGEOM_SPHERE, T.mjGEOM_ELLIPSOID):
+        v, f = _lathe(np.array(_sphere_profile(1.0, 0.0, 0.0)))
+        scale = size[:3] if t == T.mjGEOM_ELLIPSOID else np.full(3, size[0])
+        return v * scale, f
+    if t == T.mjGEOM_PLANE:
         hx, hy = (size[0] or 2.0), (size[1] or 2.0)
         v = np.array([[-hx, -hy, 0], [hx, -hy, 0], [hx, hy, 0], [-hx, hy, 0]], float)
         return v, np.array([[0, 1, 2], [0, 2, 3]])
-    elif t == T.mjGEOM_MESH:
+    if t == T.mjGEOM_MESH:
         mid = int(model.geom_dataid[g])
         va, vn = int(model.mesh_vertadr[mid]), int(model.mesh_vertnum[mid])
         fa, fn = int(model.mesh_faceadr[mid]), int(model.mesh_facenum[mid])
         return model.mesh_vert[va:va + vn].astype(float), model.mesh_face[fa:fa + fn].astype(np.int64)
-    else:
-        return None
-    return np.asarray(m.vertices, float), np.asarray(m.faces, np.int64)
+    return None
 
 
 def _in_body_frame(model, g: int, verts: np.ndarray) -> np.ndarray:
