@@ -94,6 +94,23 @@ def test_every_simulation_so_far_stayed_stable(referee):
         assert outcome.max_penetration < MAX_PENETRATION, outcome
 
 
+@pytest.mark.parametrize("slug", sorted(CATALOG))
+def test_objects_rest_still_on_the_floor(referee, slug):
+    """Placed at rest at odd yaws, an object stays put: no hop, no sinking."""
+    world = referee.world(slug)
+    m, d = world.model, world.data
+    for yaw in (7.0, 67.0, 137.0, 251.0):
+        world.place_object(0.02, -0.01, yaw)
+        rest = world.object_qpos
+        deepest = 0.0
+        for _ in range(50):
+            mujoco.mj_step(m, d, nstep=10)
+            if d.ncon:
+                deepest = max(deepest, -float(d.contact.dist[: d.ncon].min()))
+        assert abs(world.object_qpos[2] - rest[2]) < 0.002, yaw
+        assert deepest < 0.001, yaw
+
+
 def test_the_object_is_held_by_contact_alone(referee):
     model = referee.world("soda-can-upright").model
     obj = model.body("object").id

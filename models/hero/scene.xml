@@ -15,8 +15,8 @@
   <default>
     <default class="static">
       <!-- Static world: group 0, seen by the sonar, collides with robot and objects.
-           priority 1 makes its stiff contact settings win against any object's, so a
-           falling object does not sink into the floor (time constant 2x the timestep). -->
+           priority 1 makes its stiff contacts win against any object's, so a falling
+           object does not sink into the floor (time constant 2x the timestep). -->
       <geom group="0" contype="1" conaffinity="1" priority="1" friction="1 0.005 0.0001"
         solref="0.004 1" solimp="0.95 0.99 0.001"/>
       <default class="room">
@@ -37,7 +37,10 @@
 
   <worldbody>
     <light pos="0 0 3" dir="0 0 -1" directional="true"/>
-    <geom name="floor" class="static" size="3 3 0.05" type="plane" material="groundplane"/>
+    <!-- The floor is a thick box, not a plane: with stiff contacts MuJoCo 4.0.1's
+         plane-cylinder collider makes upright cylinders hop at some yaw angles. -->
+    <geom name="floor" class="static" type="box" size="3 3 0.05" pos="0 0 -0.05"
+      material="groundplane"/>
 
     <!-- Room walls 3 m from the centre, 1.2 m high, 5 cm thick. -->
     <geom name="wall_east" class="room" size="0.025 3.05 0.6" pos="3.025 0 0.6"/>
