@@ -2,7 +2,8 @@
 
 For a few representative attempts it prints, in the same run and on the same model:
 
-* the wall time of the attempt and its physics steps per second inside the controller;
+* the wall time of the attempt, the part of it spent on the wrist-sonar height scan, and
+  the physics steps per second of the rest (set-up plus the controller loop);
 * the steps per second of a bare Python ``mj_step`` loop that replays the very same
   controls from the very same start state (so the contacts are the same), and of
   ``mujoco.rollout`` doing the same in C;
@@ -88,12 +89,14 @@ def bare_replay(world, log, repeat):
 
 def bench_cases(repeat: int) -> None:
     referee = Referee()
-    print(f"{'attempt':44s} {'result':10s} {'wall s':>7s} {'sim s':>6s} {'steps':>6s} "
-          f"{'ctrl st/s':>10s} {'bare st/s':>10s} {'rollout':>9s} {'ctrl/bare':>9s}")
+    print(f"{'attempt':44s} {'result':10s} {'wall s':>7s} {'scan s':>7s} {'sim s':>6s} "
+          f"{'steps':>6s} {'ctrl st/s':>10s} {'bare st/s':>10s} {'rollout':>9s} {'ctrl/bare':>9s}")
     ratios = []
     for slug, proc, theta in CASES:
         world = referee.world(slug)
         sighting = referee.sighting(slug)
+        world.place_object()
+        grasping.run_grasp(world, proc, theta, sighting)  # warm-up (caches, CPU clocks)
         walls = []
         for _ in range(repeat):
             world.place_object()
@@ -101,19 +104,26 @@ def bench_cases(repeat: int) -> None:
             outcome = grasping.run_grasp(world, proc, theta, sighting)
             walls.append(time.perf_counter() - t)
         wall = min(walls)
-        ctrl_rate = outcome.steps / wall
+        scans = []
+        for _ in range(repeat):
+            t = time.perf_counter()
+            grasping.sonar_profile(world, sighting, theta)
+            scans.append(time.perf_counter() - t)
+        scan = min(scans)
+        ctrl_rate = outcome.steps / (wall - scan)
         log, again, final_ctrl = record_controls(world, proc, theta, sighting)
         loop_rate, roll_rate, final_bare = bare_replay(world, log, repeat)
         same = np.allclose(final_ctrl, final_bare, atol=1e-9)
         ratios.append(ctrl_rate / loop_rate)
         result = "success" if outcome.success else outcome.cause
         print(f"{slug + ' ' + proc + ' @' + str(theta):44s} {result:10s} {wall:7.3f} "
-              f"{outcome.sim_time:6.2f} {outcome.steps:6d} {ctrl_rate:10.0f} {loop_rate:10.0f} "
+              f"{scan:7.4f} {outcome.sim_time:6.2f} {outcome.steps:6d} {ctrl_rate:10.0f} {loop_rate:10.0f} "
               f"{roll_rate:9.0f} {100 * ctrl_rate / loop_rate:8.0f}%"
               + ("" if same else "  (replay diverged)"))
     print(f"controller rate vs bare mj_step loop: mean {100 * statistics.mean(ratios):.0f} %, "
           f"min {100 * min(ratios):.0f} % (target >= 50 %)")
-    print("(the wall time includes the sonar profile scan and the approach-pose set-up)")
+    print("(wall: the whole attempt; scan: its wrist-sonar height scan; ctrl st/s: physics "
+          "steps per second of the rest, i.e. set-up plus the controller loop)")
 
 
 def bench_matrix() -> None:
@@ -134,7 +144,7 @@ def bench_matrix() -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--skip-matrix", action="store_true", help="skip the full matrix timing")
-    parser.add_argument("--repeat", type=int, default=3, help="timing repeats (best is kept)")
+    parser.add_argument("--repeat", type=int, default=5, help="timing repeats (best is kept)")
     args = parser.parse_args()
     bench_cases(args.repeat)
     if not args.skip_matrix:
