@@ -462,10 +462,7 @@ def run_grasp(world, procedure: str, theta_deg: float, sighting) -> GraspOutcome
 
     # Approach pose: the shoulder on the approach line, the pinch site 6 in out.
     reach = FRONT_START_REACH if proc.approach == "front" else TOP_START_REACH
-    c, s = math.cos(plan.heading), math.sin(plan.heading)
-    shoulder = robot._shoulder
-    sx, sy = plan.start[0] - reach * c, plan.start[1] - reach * s
-    robot.set_base_pose(sx - c * shoulder[0], sy - s * shoulder[0], plan.heading)
+    robot.stand_facing(plan.start, plan.heading, reach)
     q0, _ = robot.arm_ik(plan.start, plan.pitch, plan.roll)
     robot.set_arm(q0)
     robot.set_gripper(plan.opening, kinematic=True)

@@ -99,6 +99,16 @@ class Robot:
             v[self._base_v[i]] = 0.0
             u[self._base_u[i]] = val
 
+    def stand_facing(self, point, heading: float, reach: float) -> tuple[float, float, float]:
+        """Place the base facing ``heading`` with its shoulder axis ``reach`` m short of
+        ``point`` (horizontally, along the heading); returns the base pose used."""
+        c, s = math.cos(heading), math.sin(heading)
+        sx, sy = point[0] - reach * c, point[1] - reach * s
+        bx = sx - c * self._shoulder[0] + s * self._shoulder[1]
+        by = sy - s * self._shoulder[0] - c * self._shoulder[1]
+        self.set_base_pose(bx, by, heading)
+        return (bx, by, heading)
+
     # ------------------------------------------------------------------ the arm
     @property
     def arm_qpos(self) -> np.ndarray:
@@ -237,13 +247,8 @@ class Robot:
         max_r2 = (0.98 * self._reach) ** 2 - wz * wz
         reach = min(self.preferred_reach, math.sqrt(max_r2)) if max_r2 > 0.0 else 0.0
         reach = max(reach, 0.12)  # keep the wrist clear of the torso
-        c, s = math.cos(yaw), math.sin(yaw)
         r = reach + ls * horizontal  # sonar distance from the shoulder axis, in plane
-        sx = ox - r * c  # shoulder axis, world frame
-        sy = oy - r * s
-        bx = sx - c * self._shoulder[0] + s * self._shoulder[1]
-        by = sy - s * self._shoulder[0] - c * self._shoulder[1]
-        self.set_base_pose(bx, by, yaw)
+        base = self.stand_facing((ox, oy), yaw, r)
         (q1, q2, q3), ok = self._plane_ik(r, oz - self._shoulder[2], pitch, ls)
         self.set_arm((0.0, q1, q2, q3, 0.0))
         mujoco.mj_kinematics(self.model, self.data)
@@ -252,7 +257,7 @@ class Robot:
             origin=self.data.site_xpos[self.sonar_site].copy(),
             direction=np.array((xmat[2], xmat[5], xmat[8])),
             ok=ok,
-            base=(bx, by, yaw),
+            base=base,
         )
 
     def site_pose(self, site: int) -> tuple[np.ndarray, np.ndarray]:
