@@ -166,9 +166,12 @@ def execute_run(spec: RunSpec, observer: ev.Observer | None = None) -> dict:
 
     errors = 0
 
+    from .sweep import report_objects
+
     def finished(rec) -> None:
         nonlocal errors
         errors += rec.error
+        report_objects(1)  # the sweep's progress bar counts objects as they finish
         if obs is not None:
             obs(ev.ObjectFinished(index=rec.index - 1, slug=rec.name, sim_time=env.clock,
                                   correct=not rec.error, cost=rec.cost,
