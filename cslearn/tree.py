@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .features import Value
-from .library import UNKNOWN, UNSEEN, Library, majority
+from .library import UNKNOWN, Library, majority
 from .measures import GAIN_EPS, TIE_TOLERANCE, Measure, choose
 
 CostFn = Callable[[str], float]

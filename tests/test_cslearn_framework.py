@@ -5,7 +5,8 @@ import numpy as np
 from cslearn.features import Feature, Kind
 from cslearn.framework import run_object
 from cslearn.learners import make_learner
-from cslearn.probe import Attempt, Measurement, TableProbe
+from cslearn.library import Example
+from cslearn.probe import TableProbe
 
 LABELS = ["a", "b", "c"]
 
@@ -44,7 +45,7 @@ def test_recovery_repredicts_without_the_failed_class_and_charges_new_measuremen
     learner = make_learner("cs-id3", f)
     for values, label in [({"x": True, "y": True}, "a"), ({"x": True, "y": False}, "b"),
                           ({"x": False}, "c")]:
-        learner.library.add(__import__("cslearn.library", fromlist=["Example"]).Example(values, label))
+        learner.library.add(Example(values, label))
     # x=True, y=False is really "b": the tree tests x (cheap), then y
     probe = CountingProbe(f, {"x": True, "y": False}, "b", LABELS)
     rec = run_object(learner, probe)
@@ -75,18 +76,24 @@ def test_grouped_features_are_paid_once_and_revealed_together():
 
 def test_costs_are_asked_from_the_probe_at_selection_time():
     f = [Feature("x", Kind.BOOLEAN, 1.0), Feature("y", Kind.BOOLEAN, 1.0)]
-    learner = make_learner("cs-id3", f)
-    from cslearn.library import Example
-    learner.library.add(Example({"x": True, "y": True}, "a"))
-    learner.library.add(Example({"x": False, "y": False}, "b"))
+    def learner():
+        one = make_learner("cs-id3", f)
+        one.library.add(Example({"x": True, "y": True}, "a"))
+        one.library.add(Example({"x": False, "y": False}, "b"))
+        return one
 
-    class Expensive(TableProbe):
-        def cost(self, feature):  # x is cheap in the features table but costly "here"
-            return 0.0 if feature in self._values and self._paid_groups & {feature} else (
-                100.0 if feature == "x" else 1.0)
+    class FarAway(TableProbe):
+        """x is cheap by its base cost but far from where the robot stands now."""
 
-    rec = run_object(learner, Expensive(f, {"x": True, "y": True}, "a", LABELS))
-    assert rec.measurements[0].feature == "y"
+        def cost(self, feature):
+            base = super().cost(feature)
+            return base + 100.0 if feature == "x" and base else base
+
+    rec = run_object(learner(), FarAway(f, {"x": True, "y": True}, "a", LABELS))
+    assert rec.measurements[0].feature == "y"  # equal information, y is cheaper now
+    assert rec.cost == 1.0
+    rec = run_object(learner(), TableProbe(f, {"x": True, "y": True}, "a", LABELS))
+    assert rec.measurements[0].feature == "x"  # same library, base costs: x first
 
 
 def test_random_guesses_come_from_the_passed_generator():
