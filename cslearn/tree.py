@@ -140,14 +140,18 @@ class CountCache:
         self.limit = limit
         self.tables: dict[tuple, np.ndarray] = {}
         self._layout = library.layout
+        self._version = library.version
         self._width = 0
 
     def _check_layout(self) -> None:
         lib = self.library
         need = int(lib.ncodes.max(initial=0)) + 1
-        if lib.layout != self._layout or need > self._width:
+        # A library changed behind the cache's back (examples added without added()) or
+        # renumbered: count again.
+        if lib.layout != self._layout or need > self._width or lib.version != self._version:
             self.tables.clear()
             self._layout = lib.layout
+            self._version = lib.version
             self._width = max(8, 2 * need)
 
     def get(self, path: tuple, idx_all: np.ndarray) -> np.ndarray:
@@ -164,9 +168,12 @@ class CountCache:
     def added(self) -> None:
         """Account for the example just appended to the library."""
         lib = self.library
-        if lib.layout != self._layout or int(lib.ncodes.max(initial=0)) + 1 > self._width:
+        if (lib.layout != self._layout or int(lib.ncodes.max(initial=0)) + 1 > self._width
+                or lib.version != self._version + 1):
             self.tables.clear()
+            self._version = lib.version
             return
+        self._version = lib.version
         row = lib.codes[-1]
         y = int(lib.labels[-1])
         cols = np.arange(row.size)

@@ -103,3 +103,20 @@ def test_cs_id3_lazy_path_uses_the_same_fallbacks():
             learner.library.add(Example(v, c))
         rec = run_object(learner, TableProbe(feats, {"h": 12.0}, "tall", ["any", "small", "tall"]))
         assert rec.predicted == want
+
+
+def test_cs_id3_counts_follow_examples_added_behind_its_back():
+    from cslearn.framework import run_object
+    from cslearn.learners import make_learner
+
+    feats = [Feature("x", Kind.BOOLEAN, 1.0), Feature("y", Kind.BOOLEAN, 1.0)]
+    learner = make_learner("cs-id3", feats)
+    for i in range(100):  # above the cache threshold: y decides
+        learner.library.add(Example({"x": bool(i % 2), "y": bool(i % 3 == 0)},
+                                    "p" if i % 3 == 0 else "n"))
+    probe = lambda: TableProbe(feats, {"x": True, "y": True}, "p", ["n", "p"])  # noqa: E731
+    assert run_object(learner, probe()).measurements[0].feature == "y"
+    for i in range(400):  # now x decides, added directly to the library
+        learner.library.add(Example({"x": bool(i % 2), "y": bool(i % 5 == 0)},
+                                    "p" if i % 2 else "n"))
+    assert run_object(learner, probe()).measurements[0].feature == "x"

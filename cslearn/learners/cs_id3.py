@@ -100,6 +100,8 @@ class CSID3(Learner):
         keep = None
         if state.excluded:
             keep = np.array([c not in state.excluded for c in lib.classes], bool)
+        if self.counts.library is not lib:  # the library object was replaced
+            self.counts = CountCache(lib)
         g = None
         if node["idx"].size > self.CACHE_MIN and cand.size:
             table = self.counts.get(node["path"], node["idx_all"])
