@@ -185,6 +185,7 @@ def execute_run(spec: RunSpec, observer: ev.Observer | None = None) -> dict:
                      "objects": len(result.records), "prefix": result.prefix}
         if spec.with_trace:
             out["trace"] = _robot_trace(result.records, probes)
+            out["learned"] = _learned(env, learner, order[0], spec.start)
         if sc.test:
             out["test"] = _test_phase(spec, env, learner)
         if sc.compare_trees and spec.learner in ("cs-id3", "id3"):
@@ -200,6 +201,37 @@ def execute_run(spec: RunSpec, observer: ev.Observer | None = None) -> dict:
     if spec.record_path:
         out["recording"] = spec.record_path
     return out
+
+
+def _position_mover(p: RobotProbe):
+    """Moving seconds between sensing positions (d, theta) of ``p``'s object; from None
+    means from where the robot stands now."""
+    from hero_sim.hands import motion
+
+    def move_seconds(a, b):
+        begin = p.pose if a is None else motion.base_pose_for(p.k, *a)
+        end = motion.base_pose_for(p.k, *b)
+        if np.allclose(begin, end, atol=1e-9):
+            return 0.0
+        return float(motion.move_cost(begin, end, motion.obstacle_of(p.k)).seconds)
+
+    return move_seconds
+
+
+def _learned(env: RobotEnvironment, learner, slug: str, start) -> str:
+    """What the learner knows at the end: its tree as seen from ``start`` (figure 12)."""
+    from .tree_view import snapshot
+
+    if not hasattr(learner, "tree") or not len(learner.library):
+        return f"{learner.name}: {len(learner.library)} saved examples"
+    from cslearn.tree import build_tree
+
+    p = RobotProbe(env, slug, start, np.random.default_rng(0))
+    tree = build_tree(learner.library, learner.measure, cost_fn=p.cost)
+    move_seconds = _position_mover(p)
+    title = (f"{learner.name}'s tree from {len(learner.library)} saved descriptions, for a "
+             f"robot starting at {start[0]:g} in, {start[1]:g} deg:")
+    return snapshot(tree, {f.name: f for f in env.features}, 0, move_seconds, title).text
 
 
 def _tee(*observers):
@@ -246,15 +278,7 @@ def _announce_object(obs, env: RobotEnvironment, learner, p: RobotProbe, i: int)
         from cslearn.tree import build_tree
 
         tree = build_tree(learner.library, learner.measure, cost_fn=p.cost)
-    from hero_sim.hands import motion
-
-    def move_seconds(a, b):
-        start = p.pose if a is None else motion.base_pose_for(p.k, *a)
-        end = motion.base_pose_for(p.k, *b)
-        if np.allclose(start, end, atol=1e-9):
-            return 0.0
-        return float(motion.move_cost(start, end, motion.obstacle_of(p.k)).seconds)
-
+    move_seconds = _position_mover(p)
     title = (f"{learner.name}: tree from {len(learner.library)} saved descriptions, "
              f"robot at {p.position}") if tree is not None else \
         f"{learner.name}: {len(learner.library)} saved examples (no tree)"
@@ -369,6 +393,8 @@ def _block(results: Sequence[dict]) -> dict:
     block["sd"] = {m: _sd([p[m] for p in per_run]) for m in METRICS}
     traced = [r for r in results if "trace" in r]
     block["trace"] = traced[0]["trace"] if traced else []
+    if traced and traced[0].get("learned"):
+        block["learned"] = traced[0]["learned"]
     tests = [r["test"] for r in results if "test" in r]
     if tests:
         block["test"] = {
@@ -461,6 +487,9 @@ def format_robot(doc: dict, scenario: RobotScenario) -> str:
                 for a in item["attempts"])
             lines.append(f"  {item['index']:3d} {item['object']:<26} {item['cost']:7.0f} s  "
                          f"[{procs or 'nothing measured'}]  {tries or 'no class'}")
+        if block.get("learned"):
+            lines.append("")
+            lines.append("What it learned: " + block["learned"])
     lines.append("")
     lines.append(f"Prior to convergence (window {scenario.window} objects; means over "
                  f"{next(iter(blocks.values()))['runs']} runs):")
