@@ -21,6 +21,7 @@ up front; with sensing noise on, every measurement ray-casts afresh.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 from collections.abc import Callable, Sequence
@@ -147,6 +148,16 @@ class RobotEnvironment:
         # ("probe": all time inside the probe's methods, physics and ray casts included.)
         self.timing = {"physics": 0.0, "raycast": 0.0, "probe": 0.0}
 
+    @contextlib.contextmanager
+    def unobserved(self):
+        """Work nobody records (what-if costs, tree comparisons): observers paused."""
+        saved = self.observer, self.frames, self.clock
+        self.observer, self.frames = None, None
+        try:
+            yield
+        finally:
+            self.observer, self.frames, self.clock = saved
+
     # ------------------------------------------------------------------ worlds and memos
     def world(self, slug: str):
         """The compiled world with ``slug`` placed at rest (cached per object)."""
@@ -218,9 +229,31 @@ class RobotEnvironment:
             t0 = time.perf_counter()
             out = self.referee().attempt(self.objects[slug], procedure, theta)
             self.timing["physics"] += time.perf_counter() - t0
-            rec = GraspRecord(success=bool(out.success), cause=str(out.cause))
+            rec = GraspRecord(success=bool(out.success), cause=out.cause or "")
             k.grasps[(procedure, theta)] = rec
         return rec
+
+    def replay_grasp(self, slug: str, procedure: str, theta: int) -> None:
+        """Simulate a grasp again for a recording: its motion as body frames on the clock.
+
+        The memoised outcome may come from another process (prepared up front), so the
+        referee checks that the replay ends the same way.
+        """
+        from .scene_meshes import body_frame
+
+        referee = self.referee()
+        world = referee.world(self.objects[slug])
+        ids = self.frames.ids(world)
+        t0 = self.clock
+
+        def on_frame(data) -> None:
+            self.observer(body_frame(data, ids, t0 + data.time))
+
+        out = referee.replay(self.objects[slug], procedure, theta, on_frame)
+        k = self.known(slug).grasps.get((procedure, theta))
+        if k is not None and (k.success, k.cause) != (bool(out.success), out.cause or ""):
+            raise RuntimeError(f"replay of {procedure} from {theta} deg on {slug} disagrees "
+                               f"with the recorded outcome")
 
     def working_orientations(self, slug: str, procedure: str) -> list[int]:
         return [t for t in APPROACHES if self.grasp(slug, procedure, t).success]
@@ -393,6 +426,8 @@ class RobotProbe:
         else:
             move = 0.0
         rec = self.env.grasp(self.name, procedure, theta)
+        if self.env.observer is not None:
+            self.env.replay_grasp(self.name, procedure, theta)
         seconds = (GRASP_SECONDS[procedure] + move) if charge else 0.0
         if charge:
             self.env.clock += GRASP_SECONDS[procedure]

@@ -187,9 +187,11 @@ def execute_run(spec: RunSpec, observer: ev.Observer | None = None) -> dict:
             out["trace"] = _robot_trace(result.records, probes)
             out["learned"] = _learned(env, learner, order[0], spec.start)
         if sc.test:
-            out["test"] = _test_phase(spec, env, learner)
+            out["test"] = _test_phase(spec, env, learner, obs, first_index=len(result.records),
+                                      errors=errors)
         if sc.compare_trees and spec.learner in ("cs-id3", "id3"):
-            out["trees"] = compare_trees(spec, env, learner)
+            with env.unobserved():
+                out["trees"] = compare_trees(spec, env, learner)
         if obs is not None:
             obs(ev.RunFinished(learner=spec.learner, run_index=spec.run_number,
                                converged=result.converged, summary=result.metrics()))
@@ -285,13 +287,24 @@ def _announce_object(obs, env: RobotEnvironment, learner, p: RobotProbe, i: int)
     obs(snapshot(tree, {f.name: f for f in env.features}, i, move_seconds, title))
 
 
-def _test_phase(spec: RunSpec, env: RobotEnvironment, learner) -> dict:
-    """Each test object once, after training; failures are recovered (Table 6, step 4)."""
+def _test_phase(spec: RunSpec, env: RobotEnvironment, learner, obs=None,
+                first_index: int = 0, errors: int = 0) -> dict:
+    """Each test object once, after training; failures are recovered (Table 6, step 4).
+
+    A recording shows the test objects after the training ones on the ``object`` timeline.
+    """
     objects, first, overall, costs = [], 0, 0, []
     for j, slug in enumerate(spec.scenario.test):
         rng = np.random.default_rng([spec.seed, 3, spec.order_index, spec.start_index, j])
         p = RobotProbe(env, slug, spec.start, rng)
+        if obs is not None:
+            _announce_object(obs, env, learner, p, first_index + j)
         rec = run_object(learner, p, index=j + 1)
+        if obs is not None:
+            errors += rec.error
+            obs(ev.ObjectFinished(index=first_index + j, slug=slug, sim_time=env.clock,
+                                  correct=not rec.error, cost=rec.cost,
+                                  cumulative_errors=errors, library_size=rec.library_size))
         ok_first = not rec.error
         ok_any = rec.correct is not None
         first += ok_first

@@ -96,6 +96,7 @@ JAM_MM = 12.0  # a hand this far short of its approach target, touching the obje
 BLOCK_N = 8.0  # contact force on the moving hand that means it is blocked (N)
 TOUCH_N = 0.05  # a pad touch sensor above this reads contact
 CONTROL_STEPS = 5  # physics steps per controller update (10 ms at 2 ms)
+FRAME_UPDATES = 5  # controller updates between frames handed to on_frame (50 ms)
 
 # Phase durations (s of simulated time).
 T_SETTLE, T_TRAVEL, T_APPROACH, T_CLOSE, T_SQUEEZE, T_LIFT = 0.1, 0.5, 0.7, 0.6, 0.2, 0.6
@@ -345,12 +346,14 @@ def _tilt_deg(quat_a: np.ndarray, quat_b: np.ndarray) -> float:
 class _Run:
     """The state of one attempt: stepping, commanding, and watching the object."""
 
-    def __init__(self, world, plan: GraspPlan):
+    def __init__(self, world, plan: GraspPlan, on_frame=None):
         self.world, self.plan = world, plan
+        self.on_frame = on_frame  # called with the data every FRAME_UPDATES updates
         self.m, self.d = world.model, world.data
         self.robot = world.robot
         self.contacts = _contacts_for(world)
         self.steps = 0
+        self.updates = 0
         self.depth = 0.0
         qa = int(self.m.joint("object_free").qposadr[0])
         self.obj_q = slice(qa, qa + 7)
@@ -368,6 +371,9 @@ class _Run:
                 self.robot.command_arm(q)
                 self.q_last = q
             mujoco.mj_step(self.m, self.d, nstep=CONTROL_STEPS)
+            self.updates += 1
+            if self.on_frame is not None and self.updates % FRAME_UPDATES == 0:
+                self.on_frame(self.d)
         self.steps += n_updates * CONTROL_STEPS
 
     def move(self, a: np.ndarray, b: np.ndarray, seconds: float) -> None:
@@ -433,7 +439,7 @@ def _not_held_cause(run: _Run) -> str:
     return "missed"
 
 
-def run_grasp(world, procedure: str, theta_deg: float, sighting) -> GraspOutcome:
+def run_grasp(world, procedure: str, theta_deg: float, sighting, on_frame=None) -> GraspOutcome:
     """Execute one grasp procedure in physics and judge it.
 
     The object must already be placed at rest (``world.place_object``); the robot's base
@@ -445,6 +451,8 @@ def run_grasp(world, procedure: str, theta_deg: float, sighting) -> GraspOutcome
         theta_deg: approach orientation in the object frame (degrees).
         sighting: overhead vision of the object as placed
             (:func:`hero_sim.senses.vision.observe`).
+        on_frame: optional ``on_frame(data)``, called every ``FRAME_UPDATES`` controller
+            updates (a recording's view of the motion; it must not change ``data``).
 
     Returns:
         The :class:`GraspOutcome`; No-Grab returns a failure with cause ``None`` and
@@ -468,7 +476,7 @@ def run_grasp(world, procedure: str, theta_deg: float, sighting) -> GraspOutcome
     robot.set_gripper(plan.opening, kinematic=True)
     mujoco.mj_forward(m, d)
 
-    run = _Run(world, plan)
+    run = _Run(world, plan, on_frame)
 
     def outcome(success, cause, detail, held=0.0, drift=(0.0, 0.0), touches=(False, False)):
         return GraspOutcome(

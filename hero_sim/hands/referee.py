@@ -106,6 +106,27 @@ class Referee:
             self.simulated += proc != NO_GRAB
         return outcome
 
+    def replay(self, obj, procedure: str, theta_deg: float, on_frame, placement=None
+               ) -> GraspOutcome:
+        """Simulate an attempt again, handing frames to ``on_frame(data)`` (a recording).
+
+        Physics is deterministic, so the replay must end as the memoised attempt did; a
+        mismatch is an error, not something to paper over.
+        """
+        spec = self.resolve(obj)
+        proc = get_procedure(procedure).name
+        placement = self.placement if placement is None else tuple(placement)
+        sighting = self.sighting(spec, placement)
+        world = self.world(spec)
+        world.place_object(*placement)
+        outcome = run_grasp(world, proc, float(theta_deg), sighting, on_frame=on_frame)
+        memo = self._memo.setdefault((spec, placement, proc, float(theta_deg) % 360.0), outcome)
+        if (memo.success, memo.cause) != (outcome.success, outcome.cause):
+            raise RuntimeError(f"replay of {proc} from {theta_deg} deg on {spec.slug} ended "
+                               f"{outcome.cause or 'in success'}, the recorded attempt "
+                               f"{memo.cause or 'in success'}: the simulation is not deterministic")
+        return outcome
+
     def outcomes(self, obj, placement=None) -> dict[float, dict[str, GraspOutcome]]:
         """Every grasp from every orientation: ``{theta: {procedure: outcome}}``."""
         return {
