@@ -298,6 +298,7 @@ def build_tree(
     candidates: Sequence[str] | None = None,
     tolerance: float = TIE_TOLERANCE,
     memory: dict | None = None,
+    path_cost_fn: Callable[[str, tuple[str, ...]], float] | None = None,
 ) -> Node:
     """Build the whole tree from ``library`` (ID3 style, with any selection measure).
 
@@ -311,6 +312,9 @@ def build_tree(
         memory: path -> tested column, the tests chosen before at each node (read: they
             win ties; written: this build's tests). Paths are tuples of (column, branch
             code). None: no memory.
+        path_cost_fn: ``(feature, tested) -> cost`` where ``tested`` names the features
+            tested on the way to the node, in order; replaces ``cost_fn`` when given, for
+            costs that depend on where a robot stands after those tests (Table 6, 3b).
     """
     if cost_fn is None:
         costs = np.array([f.cost for f in library.features], float)
@@ -322,10 +326,21 @@ def build_tree(
         cand = np.arange(len(library.features))
     else:
         cand = np.array([library.index[c] for c in candidates], dtype=np.int64)
+    if path_cost_fn is not None:
+        names = [f.name for f in library.features]
+        costs = lambda tested: np.array([float(path_cost_fn(n, tested)) for n in names])  # noqa: E731
     return _build(library, np.asarray(idx), cand, measure, costs, tolerance, memory, ())
 
 
 def _build(library, idx, cand, measure, costs, tol, memory, path) -> Node:
+    if callable(costs):  # path-dependent: the costs at this node, after the path's tests
+        tested = tuple(library.features[c].name for c, _ in path)
+        node_costs = costs(tested)
+        return _build_at(library, idx, cand, measure, node_costs, tol, memory, path, costs)
+    return _build_at(library, idx, cand, measure, costs, tol, memory, path, costs)
+
+
+def _build_at(library, idx, cand, measure, costs, tol, memory, path, child_costs) -> Node:
     preferred = memory.get(path) if memory is not None else None
     step = node_step(library, idx, cand, measure, costs[cand], tol, preferred)
     if step.feature is None:
@@ -341,7 +356,8 @@ def _build(library, idx, cand, measure, costs, tol, memory, path) -> Node:
         rep_row = child.min()
         rep = library.examples[rep_row].values[node.feature]
         node.branches[int(code)] = (
-            rep, _build(library, child, rest, measure, costs, tol, memory, path + ((col, int(code)),))
+            rep, _build(library, child, rest, measure, child_costs, tol, memory,
+                        path + ((col, int(code)),))
         )
     unknown = idx[codes == UNKNOWN]
     if unknown.size:

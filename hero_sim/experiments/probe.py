@@ -135,6 +135,7 @@ class RobotEnvironment:
         self.labels = grasp_labels()
         self.positions = {f.name: parse_position(f.group_key) for f in self.features}
         self.stands: dict[str, dict] = {}  # object -> sensing position -> base pose
+        self.moves: dict = {}  # (object, (from pose, to pose)) -> seconds
         self._worlds: dict[str, object] = {}
         self._sightings: dict[str, object] = {}
         self._referee = None
@@ -344,6 +345,28 @@ class RobotProbe:
     def _sensing_target(self, feature: Feature) -> tuple[Pose, str]:
         d, t = self.env.positions[feature.name]
         return self._stand(in_to_m(d), t), f"{d:g}in,{t:g}deg"
+
+    def cost_after(self, feature: str, tested: Sequence[str]) -> float:
+        """What ``feature`` would cost after measuring ``tested`` (in order) from here.
+
+        The robot then stands at the last tested feature's sensing position, and the
+        procedures of ``tested`` are paid for. Used to build whole trees whose every node
+        is priced from where the robot would stand there (Table 6, step 3b).
+        """
+        f = self._by_name[feature]
+        if f.group_key in self._paid or any(self._by_name[t].group_key == f.group_key
+                                            for t in tested):
+            return 0.0
+        here = self._sensing_target(self._by_name[tested[-1]])[0] if tested else self.pose
+        target, _ = self._sensing_target(f)
+        if here == target:
+            return float(f.cost)
+        key = (here, target)
+        seconds = self.env.moves.get((self.name, key))
+        if seconds is None:
+            seconds = float(self._motion.move_cost(here, target, self._obstacle).seconds)
+            self.env.moves[(self.name, key)] = seconds
+        return float(f.cost) + seconds
 
     # ------------------------------------------------------------------ Probe
     def cost(self, feature: str) -> float:

@@ -104,7 +104,13 @@ def default_blueprint():
             rrb.Vertical(
                 rrb.Spatial2DView(origin="vision", name="Overhead vision"),
                 rrb.Tabs(
-                    rrb.GraphView(origin="tree/graph", name="Decision tree"),
+                    # Longer links and node collisions keep the tree's boxes apart.
+                    rrb.GraphView(
+                        origin="tree/graph", name="Decision tree",
+                        force_link=rrb.archetypes.ForceLink(distance=160.0),
+                        force_collision_radius=rrb.archetypes.ForceCollisionRadius(
+                            enabled=True, strength=1.0),
+                    ),
                     rrb.TextDocumentView(origin="tree/text", name="Tree (text)"),
                 ),
             ),

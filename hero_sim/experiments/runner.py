@@ -333,8 +333,10 @@ def compare_trees(spec: RunSpec, env: RobotEnvironment, learner) -> dict:
       as brute-force ID3 would collect it, labelled with the class the learner learned for
       that object.
 
-    Each tree classifies every training object once through a fresh probe from the run's
-    start pose, paying sensing and moving costs. Many position-dependent features carry the
+    Every node of a tree is priced from where the robot would stand after the tests above
+    it (:meth:`RobotProbe.cost_after`), as CS-HERO prices its choices; each tree then
+    classifies every training object once through a fresh probe from the run's start
+    pose, paying sensing and moving costs. Many position-dependent features carry the
     same information (a Height seen from 0 or from 90 deg) and a tree breaks such ties by
     candidate order; so that declaration order (which knows nothing of costs) decides
     neither tree, both are built over the same ``TREE_ORDERS`` random candidate orders and
@@ -367,7 +369,7 @@ def compare_trees(spec: RunSpec, env: RobotEnvironment, learner) -> dict:
             costs = []
             for k, candidates in enumerate(orders):
                 start = RobotProbe(env, slugs[0], spec.start, np.random.default_rng(0))
-                tree = build_tree(lib, get_measure(measure), cost_fn=start.cost,
+                tree = build_tree(lib, get_measure(measure), path_cost_fn=start.cost_after,
                                   candidates=candidates, tolerance=0.0)
                 probes = (RobotProbe(env, s, spec.start,
                                      np.random.default_rng([spec.seed, 4, k, j]))

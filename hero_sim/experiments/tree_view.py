@@ -43,21 +43,24 @@ def snapshot(node: Node | None, features: dict[str, Feature], object_index: int,
     def walk(n: Node, where: tuple[float, float] | None, depth: int, branch: str) -> int:
         nid = len(nodes)
         if n.is_leaf:
-            nodes.append({"id": nid, "label": f"{branch}{n.label}", "kind": "leaf"})
+            nodes.append({"id": nid, "label": str(n.label), "kind": "leaf"})
             lines.append("  " * depth + f"{branch}=> {n.label}")
             return nid
         pos = parse_position(n.feature)
         move = move_seconds(where, pos)
-        nodes.append({"id": nid, "label": f"{branch}{n.feature}", "kind": "test"})
-        lines.append("  " * depth + f"{branch}{n.feature}   (move {move:.0f} s)")
+        nodes.append({"id": nid, "label": n.feature, "kind": "test"})
+        lines.append("  " * depth + f"{branch}{n.feature}" + ("" if depth else f"   (move {move:.0f} s)"))
+        # (graph nodes carry the bare test or class; the recorder prefixes branch labels)
         f = features[n.feature]
-        for _, (value, child) in sorted(n.branches.items(), key=lambda kv: str(kv[1][0])):
-            label = _range(f, value)
+        children = [(_range(f, value), child) for _, (value, child)
+                    in sorted(n.branches.items(), key=lambda kv: str(kv[1][0]))]
+        if n.unknown is not None:
+            children.append(("other", n.unknown))
+        for label, child in children:
+            if not child.is_leaf:  # figure 12: a branch is a motion command with its cost
+                label += f" ({move_seconds(pos, parse_position(child.feature)):.0f} s)"
             cid = walk(child, pos, depth + 1, f"{label}: ")
             edges.append({"source": nid, "target": cid, "label": label})
-        if n.unknown is not None:
-            cid = walk(n.unknown, pos, depth + 1, "other: ")
-            edges.append({"source": nid, "target": cid, "label": "other"})
         return nid
 
     walk(node, None, 0, "")
