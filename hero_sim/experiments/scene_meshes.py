@@ -17,24 +17,11 @@ from . import events as ev
 ROBOT_GROUP, OBJECT_GROUP, STATIC_GROUP = 2, 1, 0
 
 
-def _robot_root(model) -> int:
-    jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "base_x")
-    root = int(model.jnt_bodyid[jid])
-    while model.body_parentid[root] != 0:
-        root = int(model.body_parentid[root])
-    return root
-
-
 def recorded_bodies(model) -> list[int]:
     """Body ids whose poses a recording follows: the robot's bodies, then the object."""
-    root = _robot_root(model)
-    ids = []
-    for b in range(1, model.nbody):
-        a = b
-        while a != 0 and a != root:
-            a = int(model.body_parentid[a])
-        if a == root:
-            ids.append(b)
+    from hero_sim.hands.robot import robot_body_ids
+
+    ids = robot_body_ids(model)
     obj = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "object")
     if obj >= 0:
         ids.append(obj)

@@ -24,6 +24,18 @@ BASE_JOINTS = ("base_x", "base_y", "base_yaw")
 GRIPPER_OPEN = 0.0445  # metres per finger: 89 mm (3.5 in) between the pads
 
 
+def robot_body_ids(model: mujoco.MjModel) -> list[int]:
+    """Bodies of the robot, in model order: the tree of the top body carrying ``base_x``.
+
+    Empty when the model has no robot.
+    """
+    jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "base_x")
+    if jid < 0:
+        return []
+    root = int(model.body_rootid[int(model.jnt_bodyid[jid])])
+    return [b for b in range(1, model.nbody) if model.body_rootid[b] == root]
+
+
 @dataclass(frozen=True)
 class SonarPose:
     """Where :meth:`Robot.pose_sonar` really put the sonar.

@@ -126,29 +126,6 @@ class Sighting:
         return np.asarray(self.center) + r * self.direction(theta_deg)
 
 
-def _robot_body_ids(model) -> set[int]:
-    """Bodies of the robot: the subtree under the body that carries joint ``base_x``."""
-    import mujoco
-
-    jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "base_x")
-    if jid < 0:
-        return set()
-    root = int(model.jnt_bodyid[jid])
-    # The base joints may sit on a chain of bodies; the robot is everything under the
-    # outermost body whose parent is the world.
-    while model.body_parentid[root] != 0:
-        root = int(model.body_parentid[root])
-    return {b for b in range(model.nbody) if _is_descendant(model, b, root)}
-
-
-def _is_descendant(model, body: int, root: int) -> bool:
-    while body != 0:
-        if body == root:
-            return True
-        body = int(model.body_parentid[body])
-    return root == 0
-
-
 def take_image(model, data, center_xy, half: float, pitch: float) -> Image:
     """One image of the square ``center +- half`` (m), one ``mj_multiRay`` call.
 
@@ -183,7 +160,9 @@ def take_image(model, data, center_xy, half: float, pitch: float) -> Image:
 
 def _geom_kinds(model) -> np.ndarray:
     """Label per geom id (index -1 = no hit = background): object, robot or background."""
-    robot_bodies = _robot_body_ids(model)
+    from hero_sim.hands.robot import robot_body_ids
+
+    robot_bodies = set(robot_body_ids(model))
     kinds = np.full(model.ngeom + 1, BACKGROUND, dtype=np.uint8)
     for g in range(model.ngeom):
         b = int(model.geom_bodyid[g])
@@ -192,19 +171,6 @@ def _geom_kinds(model) -> np.ndarray:
         elif b != 0 and model.body_dofnum[model.body_rootid[b]] > 0:
             kinds[g] = OBJECT  # on a movable body that is not the robot: an object candidate
     return kinds
-
-
-def _robot_body_ids(model) -> set[int]:
-    """Bodies of the robot: the subtree of the top body that carries joint ``base_x``."""
-    import mujoco
-
-    jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "base_x")
-    if jid < 0:
-        return set()
-    root = int(model.jnt_bodyid[jid])
-    while model.body_parentid[root] != 0:
-        root = int(model.body_parentid[root])
-    return {b for b in range(1, model.nbody) if model.body_rootid[b] == root}
 
 
 def _robot_pose(model, data) -> tuple[float, float, float]:
