@@ -136,10 +136,10 @@ class RobotEnvironment:
         self.positions = {f.name: parse_position(f.group_key) for f in self.features}
         self.stands: dict[str, dict] = {}  # object -> sensing position -> base pose
         self.moves: dict = {}  # (object, (from pose, to pose)) -> seconds
-        self._worlds: dict[str, object] = {}
         self._sightings: dict[str, object] = {}
         self._referee = None
         self.frames = None
+        self._trajectories: dict[tuple[str, str, int], list] = {}  # grasp -> body frames
         if observer is not None:
             from .scene_meshes import FrameEmitter
 
@@ -162,12 +162,8 @@ class RobotEnvironment:
     # ------------------------------------------------------------------ worlds and memos
     def world(self, slug: str):
         """The compiled world with ``slug`` placed at rest (cached per object)."""
-        w = self._worlds.get(slug)
-        if w is None:
-            from hero_sim.world.scene import World
-
-            w = World(self.objects[slug])
-            self._worlds[slug] = w
+        # One world per object, shared with the referee (compiling is the slow part).
+        w = self.referee().world(self.objects[slug])
         w.place_object(0.0, 0.0, self.placement_yaw)
         return w
 
@@ -180,6 +176,7 @@ class RobotEnvironment:
             s = vision.observe(self.world(slug))
             self.timing["raycast"] += time.perf_counter() - t0
             self._sightings[slug] = s
+            self.referee().share_sighting(self.objects[slug], s)
         return s
 
     def known(self, slug: str) -> ObjectKnowledge:
@@ -235,26 +232,34 @@ class RobotEnvironment:
         return rec
 
     def replay_grasp(self, slug: str, procedure: str, theta: int) -> None:
-        """Simulate a grasp again for a recording: its motion as body frames on the clock.
+        """A grasp's motion for a recording, as body frames on the run's clock.
 
-        The memoised outcome may come from another process (prepared up front), so the
-        referee checks that the replay ends the same way.
+        The first time, the grasp is simulated again with a frame hook; the referee checks
+        that the replay ends as the recorded attempt did (that record may come from
+        another process). Physics is deterministic, so later attempts of the same grasp
+        reuse that trajectory.
         """
-        from .scene_meshes import body_frame
+        key = (slug, procedure, theta)
+        trajectory = self._trajectories.get(key)
+        if trajectory is None:
+            referee = self.referee()
+            world = referee.world(self.objects[slug])
+            ids = self.frames.ids(world)
+            trajectory = []
 
-        referee = self.referee()
-        world = referee.world(self.objects[slug])
-        ids = self.frames.ids(world)
-        t0 = self.clock
+            def on_frame(data) -> None:
+                trajectory.append((float(data.time), data.xpos[ids].copy(), data.xquat[ids].copy()))
 
-        def on_frame(data) -> None:
-            self.observer(body_frame(data, ids, t0 + data.time))
-
-        out = referee.replay(self.objects[slug], procedure, theta, on_frame)
-        k = self.known(slug).grasps.get((procedure, theta))
-        if k is not None and (k.success, k.cause) != (bool(out.success), out.cause or ""):
-            raise RuntimeError(f"replay of {procedure} from {theta} deg on {slug} disagrees "
-                               f"with the recorded outcome")
+            t0 = time.perf_counter()
+            out = referee.replay(self.objects[slug], procedure, theta, on_frame)
+            self.timing["physics"] += time.perf_counter() - t0
+            k = self.known(slug).grasps.get((procedure, theta))
+            if k is not None and (k.success, k.cause) != (bool(out.success), out.cause or ""):
+                raise RuntimeError(f"replay of {procedure} from {theta} deg on {slug} "
+                                   f"disagrees with the recorded outcome")
+            self._trajectories[key] = trajectory
+        for t, xpos, xquat in trajectory:
+            self.observer(ev.BodyFrame(sim_time=self.clock + t, xpos=xpos, xquat=xquat))
 
     def working_orientations(self, slug: str, procedure: str) -> list[int]:
         return [t for t in APPROACHES if self.grasp(slug, procedure, t).success]
@@ -284,6 +289,11 @@ class RobotProbe:
 
     def __init__(self, env: RobotEnvironment, slug: str, start: tuple[float, float],
                  rng: np.random.Generator):
+        t0 = time.perf_counter()
+        self._setup(env, slug, start, rng)
+        env.timing["probe"] += time.perf_counter() - t0
+
+    def _setup(self, env, slug, start, rng) -> None:
         from hero_sim.hands import motion
 
         self.env, self.name, self.rng = env, slug, rng

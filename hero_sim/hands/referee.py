@@ -85,6 +85,13 @@ class Referee:
             self._sightings[key] = observe(world, keep_images=False)
         return self._sightings[key]
 
+    def share_sighting(self, obj, sighting, placement=None) -> None:
+        """Use a sighting someone already took of ``obj`` at ``placement`` (same world,
+        same placement: the camera would see the same), instead of taking it again."""
+        spec = self.resolve(obj)
+        placement = self.placement if placement is None else tuple(placement)
+        self._sightings.setdefault((spec, placement), sighting)
+
     # ------------------------------------------------------------- attempts
     def attempt(self, obj, procedure: str, theta_deg: float, placement=None) -> GraspOutcome:
         """Execute ``procedure`` from approach orientation ``theta_deg`` in physics.
