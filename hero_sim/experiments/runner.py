@@ -465,6 +465,9 @@ def run_robot(scenario: RobotScenario, learners: Sequence[str], seed: int, *,
     extra["all_features_cost"] = float(np.mean([
         full_tour_cost(env, slug, start) for slug in scenario.training
         for start in scenario.start_poses]))
+    recordings = [o["recording"] for o in outs if o.get("recording")]
+    if recordings:
+        extra["recordings"] = recordings
     extra["wall_seconds"] = {"prepare": t_prepare, "total": time.perf_counter() - t0}
     return res.document(scenario.name, "robot", seed, blocks, **extra)
 
@@ -544,6 +547,8 @@ def format_robot(doc: dict, scenario: RobotScenario) -> str:
     if after:
         lines.append("Average cost per object after convergence: " + ", ".join(after)
                      + (" (paper, CS-HERO: 12 min)" if scenario.test else ""))
+    for path in doc.get("recordings", []):
+        lines.append(f"recording: {path} (replay it with: rerun {path})")
     w = doc.get("wall_seconds", {})
     if w:
         lines.append(f"wall time {w.get('total', 0):.1f} s (physics prepared up front in "
@@ -575,4 +580,11 @@ def run_for_cli(scenario: RobotScenario, learners: Sequence[str], seed: int, arg
         paths = lambda keys: opts.recording_paths(keys, scenario.name, seed)  # noqa: E731
     doc = run_robot(scenario, learners, seed, executor=executor, jsonl_path=jsonl,
                     resume=resume, progress=progress, record_paths=paths)
-    return doc, format_robot(doc, scenario)
+    text = format_robot(doc, scenario)
+    if args is not None and not args.json:
+        # Without --json the document still lands next to its .jsonl stream.
+        from .results import write_json
+
+        write_json(doc, target)
+        text += f"\nresult document written to {target} (finished runs: {jsonl})"
+    return doc, text

@@ -20,7 +20,7 @@ from .probe import parse_position
 def _range(f: Feature, value) -> str:
     if f.kind is Kind.NUMERIC:
         lo, hi = float(value) - f.error, float(value) + f.error
-        return f"[{lo:g}, {hi:g}]"
+        return f"[{lo:.3g}, {hi:.3g}]"
     return str(value)
 
 
