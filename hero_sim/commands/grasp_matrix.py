@@ -120,10 +120,11 @@ def format_matrix(rows: dict[str, dict]) -> str:
 
 
 def main(args: argparse.Namespace) -> int:
-    from hero_sim.commands.sense import _user_objects
+    from hero_sim.experiments.scenario import read_toml
+    from hero_sim.world.catalog import objects_of
     from hero_sim.hands.referee import Referee
 
-    user_objects = _user_objects(args.scenario)
+    user_objects = objects_of(read_toml(args.scenario), args.scenario) if args.scenario else ()
     slugs = select_objects(args.objects, user_objects)
     referee = Referee(user_objects=user_objects)
     rows = {}

@@ -52,38 +52,18 @@ def parse_positions(texts: list[str] | None) -> list[tuple[int, int]]:
     return out
 
 
-def _user_objects(path: str | None):
+def _scenario_settings(path: str | None) -> tuple[bool, tuple]:
+    """A scenario file's ``noise`` flag (default on) and its user objects."""
     if path is None:
-        return ()
-    import tomllib
+        return True, ()
+    from hero_sim.experiments.scenario import read_toml
+    from hero_sim.world.catalog import objects_of
 
-    from hero_sim.world.catalog import object_from_table
-
-    p = Path(path)
-    try:
-        data = tomllib.loads(p.read_text())
-    except FileNotFoundError:
-        raise ScenarioError(path, None, "no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ScenarioError(path, None, f"cannot be read: {exc}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError(path, None, f"not valid TOML: {exc}") from None
-    tables = data.get("objects", [])
-    if not isinstance(tables, list):
-        raise ScenarioError(path, "objects", "must be an array of [[objects]] tables")
-    return tuple(object_from_table(t, path, f"objects[{i}]") for i, t in enumerate(tables))
-
-
-def _scenario_noise(path: str | None) -> bool:
-    """A scenario's ``noise`` flag (default on)."""
-    if path is None:
-        return True
-    import tomllib
-
-    value = tomllib.loads(Path(path).read_text()).get("noise", True)
-    if not isinstance(value, bool):
+    data = read_toml(path)
+    noise = data.get("noise", True)
+    if not isinstance(noise, bool):
         raise ScenarioError(path, "noise", "must be true or false")
-    return value
+    return noise, objects_of(data, path)
 
 
 def sense(slug: str, positions, *, noise: bool, seed: int, user_objects=()) -> dict:
@@ -110,8 +90,9 @@ def sense(slug: str, positions, *, noise: bool, seed: int, user_objects=()) -> d
 
 def main(args: argparse.Namespace) -> int:
     positions = parse_positions(args.position)
-    noise = _scenario_noise(args.scenario) and not args.no_noise
-    doc = sense(args.object, positions, noise=noise, seed=args.seed, user_objects=_user_objects(args.scenario))
+    noise, user_objects = _scenario_settings(args.scenario)
+    doc = sense(args.object, positions, noise=noise and not args.no_noise, seed=args.seed,
+                user_objects=user_objects)
     width = max(len(k) for k in doc["features"])
     for name, value in doc["features"].items():
         shown = ("yes" if value else "no") if isinstance(value, bool) else f"{value:8.2f}"

@@ -334,16 +334,25 @@ def locate(name_or_path: str) -> Path:
     return path
 
 
-def load_scenario(name_or_path: str):
-    """Locate, parse and validate a scenario (see the module doc)."""
-    path = locate(name_or_path)
+def read_toml(path: str | Path) -> dict:
+    """The parsed TOML of a scenario file; a missing or unreadable file, or bad TOML, is a
+    :class:`ScenarioError` naming the file."""
     source = str(path)
     try:
-        data = tomllib.loads(path.read_text())
+        return tomllib.loads(Path(path).read_text())
+    except FileNotFoundError:
+        raise ScenarioError(source, None, "no such scenario file") from None
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(source, None, f"not valid TOML: {exc}") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise ScenarioError(source, None, f"cannot be read: {exc}") from None
+
+
+def load_scenario(name_or_path: str):
+    """Locate, parse and validate a scenario (see the module doc)."""
+    path = locate(name_or_path)
+    source = str(path)
+    data = read_toml(path)
     t = Table(data, source)
     if "kind" not in data:
         raise t.error("kind", f"is required; valid choices: "

@@ -368,6 +368,18 @@ def object_from_table(table: Mapping[str, Any], source: str, key: str) -> Object
     return _replace_mass(spec, mass)
 
 
+def objects_of(data: Mapping[str, Any], source: str) -> tuple[ObjectSpec, ...]:
+    """The user objects of a parsed scenario file: its ``[[objects]]`` tables.
+
+    Raises:
+        ScenarioError: ``objects`` is not an array of tables, or an object is invalid.
+    """
+    tables = data.get("objects", [])
+    if not isinstance(tables, list):
+        raise ScenarioError(source, "objects", "must be an array of [[objects]] tables")
+    return tuple(object_from_table(t, source, f"objects[{i}]") for i, t in enumerate(tables))
+
+
 def _replace_mass(spec: ObjectSpec, mass: float) -> ObjectSpec:
     from dataclasses import replace
 
