@@ -135,3 +135,29 @@ def test_cli_runs_writes_the_document_and_a_recording(tmp_path, capsys):
     assert procedures == {p["procedure"] for p in rec["pings"]}
     n_attempts = sum(len(item["grasps"]) for item in trace)
     assert sum(line["text"].startswith("grasp ") for line in rec["log"]) == n_attempts
+
+
+def _stable(doc):
+    """The document without wall-clock figures (they differ from run to run)."""
+    doc = json.loads(json.dumps(doc))
+    doc.pop("wall_seconds", None)
+    return doc
+
+
+def test_same_seed_same_result_serial_and_in_a_process_pool(tmp_path):
+    from hero_sim.experiments.sweep import ProcessExecutor
+
+    path = tmp_path / "two.toml"
+    path.write_text(SMALL.replace("start_orientations = [250]", "start_orientations = [0, 250]")
+                    .replace('noise = false', 'noise = true'))
+    scenario = load_scenario(str(path))
+    learners = ["cs-id3"]
+    first = run_robot(scenario, learners, 5, progress=False)
+    again = run_robot(scenario, learners, 5, progress=False)
+    pooled = run_robot(scenario, learners, 5, progress=False, executor=ProcessExecutor(2))
+    assert first["learners"]["cs-id3"]["runs"] == 2
+    assert _stable(first) == _stable(again) == _stable(pooled)
+    other = run_robot(scenario, learners, 6, progress=False)
+    # Another seed draws other sonar noise, so some measured value differs.
+    values = lambda d: [m["value"] for i in d["learners"]["cs-id3"]["trace"] for m in i["measured"]]  # noqa: E731
+    assert values(other) != values(first)
