@@ -321,13 +321,15 @@ class RerunRecorder:
         self._rec.log("vision/image", rr.Image(image))
         self._rec.log("vision/center", rr.Points2D([[cx, cy]], radii=[max(1.0, 0.01 * w)],
                                                    colors=[ECHO_COLOR],
-                                                   labels=[f"({e.center[0]:.3f}, "
-                                                           f"{e.center[1]:.3f}) m"]))
+                                                   # one label (two at one point overlap);
+                                                   # "+ 0.0" prints -0.0 as 0.0
+                                                   labels=[f"centre ({round(e.center[0], 3) + 0.0:.3f}, "
+                                                           f"{round(e.center[1], 3) + 0.0:.3f}) m, "
+                                                           f"0 deg axis at {e.axis_deg:.1f} deg"]))
         self._rec.log("vision/axis", rr.Arrows2D(origins=[[cx, cy]],
                                                  vectors=[[length * math.cos(a),
                                                            -length * math.sin(a)]],
-                                                 colors=[HIT_COLOR],
-                                                 labels=[f"0 deg axis {e.axis_deg:.1f} deg"]))
+                                                 colors=[HIT_COLOR]))
 
     def _on_moved(self, e: ev.Moved) -> None:
         (x0, y0, t0), (x1, y1, t1) = e.from_pose, e.to_pose
