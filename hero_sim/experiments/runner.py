@@ -190,6 +190,8 @@ def execute_run(spec: RunSpec, observer: ev.Observer | None = None) -> dict:
             out["test"] = _test_phase(spec, env, learner, obs, first_index=len(result.records),
                                       errors=errors)
         if sc.compare_trees and spec.learner in ("cs-id3", "id3"):
+            from .tree_costs import compare_trees
+
             with env.unobserved():
                 out["trees"] = compare_trees(spec, env, learner)
         if obs is not None:
@@ -319,84 +321,6 @@ def _test_phase(spec: RunSpec, env: RobotEnvironment, learner, obs=None,
             "count": n, "avg_cost": float(np.mean(costs)) if costs else None}
 
 
-#: Candidate orders the tree comparison averages over (see :func:`compare_trees`).
-TREE_ORDERS = 8
-
-
-def compare_trees(spec: RunSpec, env: RobotEnvironment, learner) -> dict:
-    """Average execution cost of full trees built with I^2/C against I alone.
-
-    Two sets of descriptions, each used by both measures:
-
-    * ``"library"``: the descriptions the learner saved while training;
-    * ``"complete"``: one complete description (all 72 features) of every training object,
-      as brute-force ID3 would collect it, labelled with the class the learner learned for
-      that object.
-
-    Every node of a tree is priced from where the robot would stand after the tests above
-    it (:meth:`RobotProbe.cost_after`), as CS-HERO prices its choices; each tree then
-    classifies every training object once through a fresh probe from the run's start
-    pose, paying sensing and moving costs. Many position-dependent features carry the
-    same information (a Height seen from 0 or from 90 deg) and a tree breaks such ties by
-    candidate order; so that declaration order (which knows nothing of costs) decides
-    neither tree, both are built over the same ``TREE_ORDERS`` random candidate orders and
-    their costs averaged. These are batch trees, so the best score wins outright (no tie
-    tolerance: the learner's tolerance only keeps an incremental tree from flapping).
-    """
-    from cslearn.framework import ObjectRecord, ObjectState
-    from cslearn.library import Example, Library
-    from cslearn.measures import get_measure
-    from cslearn.tree import build_tree, tree_cost
-
-    slugs = list(dict.fromkeys(spec.scenario.training))
-    learned = {e.name: e.label for e in learner.library.examples if e.label}
-    complete = Library(env.features)
-    for j, slug in enumerate(slugs):
-        p = RobotProbe(env, slug, spec.start, np.random.default_rng([spec.seed, 7, j]))
-        state = ObjectState(p, ObjectRecord(index=0, name=slug))
-        while (f := state.next_of_all(env.features)) is not None:
-            state.measure(f)
-        if slug in learned:
-            complete.add(Example(values=dict(state.values), label=learned[slug], name=slug))
-
-    names = [f.name for f in env.features]
-    rng = np.random.default_rng([spec.seed, 6, spec.order_index, spec.start_index])
-    orders = [list(rng.permutation(names)) for _ in range(TREE_ORDERS)]
-    out: dict = {}
-    for which, lib in (("library", learner.library), ("complete", complete)):
-        res = {}
-        for measure in ("i2/c", "i"):
-            costs = []
-            for k, candidates in enumerate(orders):
-                start = RobotProbe(env, slugs[0], spec.start, np.random.default_rng(0))
-                tree = build_tree(lib, get_measure(measure), path_cost_fn=start.cost_after,
-                                  candidates=candidates, tolerance=0.0)
-                probes = (RobotProbe(env, s, spec.start,
-                                     np.random.default_rng([spec.seed, 4, k, j]))
-                          for j, s in enumerate(slugs))
-                costs.append(tree_cost(tree, lib, probes, fallback="nearest"))
-            res[measure] = float(np.mean(costs))
-        res["reduction"] = (1.0 - res["i2/c"] / res["i"]) if res["i"] else None
-        out[which] = res
-    return out
-
-
-# ------------------------------------------------------------------ measuring everything
-def full_tour_cost(env: RobotEnvironment, slug: str, start: tuple[float, float]) -> float:
-    """What measuring all 72 features costs from ``start`` in ID3's order (c = infinity).
-
-    The "against measuring every feature" figure of the expanded experiment, priced by
-    the same sensing and moving costs the learners pay.
-    """
-    from cslearn.framework import ObjectRecord, ObjectState
-
-    p = RobotProbe(env, slug, start, np.random.default_rng([0, 5]))
-    state = ObjectState(p, ObjectRecord(index=0, name=slug))
-    while (feature := state.next_of_all(env.features)) is not None:
-        state.measure(feature)
-    return state.record.measure_cost
-
-
 # ------------------------------------------------------------------ the whole scenario
 def _block(results: Sequence[dict]) -> dict:
     from .results import METRICS, _mean, _sd
@@ -462,6 +386,8 @@ def run_robot(scenario: RobotScenario, learners: Sequence[str], seed: int, *,
         extra["test"] = first_test
     # The cost of measuring everything, for comparison (same start poses, same objects).
     env = environment(scenario, knowledge=knowledge)
+    from .tree_costs import full_tour_cost
+
     extra["all_features_cost"] = float(np.mean([
         full_tour_cost(env, slug, start) for slug in scenario.training
         for start in scenario.start_poses]))
