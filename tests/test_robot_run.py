@@ -161,3 +161,20 @@ def test_same_seed_same_result_serial_and_in_a_process_pool(tmp_path):
     # Another seed draws other sonar noise, so some measured value differs.
     values = lambda d: [m["value"] for i in d["learners"]["cs-id3"]["trace"] for m in i["measured"]]  # noqa: E731
     assert values(other) != values(first)
+
+
+def test_a_saved_library_lets_the_next_session_start_trained(tmp_path, capsys):
+    scen = _write(tmp_path, SMALL.replace('learners = ["cs-id3", "id3"]', 'learners = ["cs-id3"]'))
+    lib = tmp_path / "lib.json"
+    common = ["--no-rrd", "--quiet", "--workers", "1"]
+    assert main(["run", scen, "--save-library", str(lib), "--json", str(tmp_path / "a.json"), *common]) == 0
+    first = json.loads((tmp_path / "a.json").read_text())["learners"]["cs-id3"]
+    assert first["total_errors"] >= 1 and lib.is_file()
+    assert main(["run", scen, "--library", str(lib), "--json", str(tmp_path / "b.json"), *common]) == 0
+    again = json.loads((tmp_path / "b.json").read_text())["learners"]["cs-id3"]
+    assert again["total_errors"] == 0  # it already knows these objects
+    lib.write_text(lib.read_text()[:50])  # a truncated file
+    capsys.readouterr()
+    assert main(["run", scen, "--library", str(lib), *common]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and "lib.json" in err

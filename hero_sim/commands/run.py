@@ -36,6 +36,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="write the result document to PATH ('-': stdout, tables to stderr)")
     parser.add_argument("--no-noise", action="store_true",
                         help="robot scenarios: switch the sonar noise off")
+    parser.add_argument("--library", metavar="PATH", default=None,
+                        help="robot scenarios: every run starts from this example library")
+    parser.add_argument("--save-library", metavar="PATH", default=None,
+                        help="robot scenarios: save the first run's final example library")
     from hero_sim.experiments.sweep import add_sweep_arguments
 
     add_sweep_arguments(parser)

@@ -78,6 +78,8 @@ def format_robot(doc: dict, scenario: RobotScenario) -> str:
     if after:
         lines.append("Average cost per object after convergence: " + ", ".join(after)
                      + (" (paper, CS-HERO: 12 min)" if scenario.test else ""))
+    for path in doc.get("libraries", []):
+        lines.append(f"example library saved: {path} (continue from it with --library {path})")
     for path in doc.get("recordings", []):
         lines.append(f"recording: {path} (replay it with: rerun {path})")
     w = doc.get("wall_seconds", {})

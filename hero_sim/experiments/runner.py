@@ -55,6 +55,8 @@ class RunSpec:
     with_trace: bool = False
     run_number: int = 0
     record_path: str | None = None
+    library_in: str | None = None   # start from the examples of this library file
+    library_out: str | None = None  # save the final library here
     knowledge: Mapping[str, ObjectKnowledge] = field(default_factory=dict, compare=False)
 
 
@@ -149,6 +151,11 @@ def execute_run(spec: RunSpec, observer: ev.Observer | None = None) -> dict:
     obs = _tee(observer, recorder)
     env = environment(sc, knowledge={k: v for k, v in spec.knowledge.items()}, observer=obs)
     learner = make_learner(spec.learner, env.features, **learner_params(sc, spec.learner))
+    if spec.library_in:
+        from cslearn.library import Library
+
+        for example in Library.load(spec.library_in, env.features).examples:
+            learner.library.add(example)
     order = object_order(sc, spec.seed, spec.order_index)
     probes: dict[int, RobotProbe] = {}
     if obs is not None:
@@ -194,6 +201,9 @@ def execute_run(spec: RunSpec, observer: ev.Observer | None = None) -> dict:
 
             with env.unobserved():
                 out["trees"] = compare_trees(spec, env, learner)
+        if spec.library_out:
+            learner.library.save(spec.library_out)
+            out["library"] = spec.library_out
         if obs is not None:
             obs(ev.RunFinished(learner=spec.learner, run_index=spec.run_number,
                                converged=result.converged, summary=result.metrics()))
@@ -354,23 +364,37 @@ def _block(results: Sequence[dict]) -> dict:
 
 def run_robot(scenario: RobotScenario, learners: Sequence[str], seed: int, *,
               executor=None, jsonl_path=None, resume: bool = False, progress: bool = True,
-              record_paths: Callable[[Sequence[str]], Sequence] | None = None) -> dict:
+              record_paths: Callable[[Sequence[str]], Sequence] | None = None,
+              library_in: str | None = None, library_out: str | None = None) -> dict:
     """Run every run of a robot scenario and return the result document.
 
     Args:
         executor: a :mod:`hero_sim.experiments.sweep` executor (default: serial).
         jsonl_path: stream of finished runs (resume reads it).
         record_paths: run keys -> recording path (or None) per run.
+        library_in: every run's learner starts from this library file's examples (checked
+            against the robot's features before anything runs).
+        library_out: the first run of each learner saves its final library here
+            (``NAME-<learner>.json`` when there are several learners).
     """
     from . import results as res
     from .sweep import SerialExecutor, run_sweep
 
     t0 = time.perf_counter()
+    if library_in:  # a bad file is the user's to fix before any physics runs
+        from cslearn.library import Library
+        from hero_sim.senses.procedures import position_features
+
+        Library.load(library_in, position_features())
     executor = executor or SerialExecutor()
     knowledge = prepare_knowledge(scenario, executor, progress)
     t_prepare = time.perf_counter() - t0
 
     specs = plan_runs(scenario, learners, seed, knowledge)
+    if library_in or library_out:
+        specs = [dataclasses.replace(s, library_in=library_in,
+                                     library_out=_library_path(library_out, s.learner, learners)
+                                     if s.with_trace else None) for s in specs]
     if record_paths is not None:
         paths = record_paths([s.key for s in specs])
         specs = [dataclasses.replace(s, record_path=None if p is None else str(p))
@@ -391,11 +415,23 @@ def run_robot(scenario: RobotScenario, learners: Sequence[str], seed: int, *,
     extra["all_features_cost"] = float(np.mean([
         full_tour_cost(env, slug, start) for slug in scenario.training
         for start in scenario.start_poses]))
+    libraries = [o["library"] for o in outs if o.get("library")]
+    if libraries:
+        extra["libraries"] = libraries
     recordings = [o["recording"] for o in outs if o.get("recording")]
     if recordings:
         extra["recordings"] = recordings
     extra["wall_seconds"] = {"prepare": t_prepare, "total": time.perf_counter() - t0}
     return res.document(scenario.name, "robot", seed, blocks, **extra)
+
+
+def _library_path(path: str | None, learner: str, learners: Sequence[str]) -> str | None:
+    if path is None or len(learners) == 1:
+        return path
+    from pathlib import Path
+
+    p = Path(path)
+    return str(p.with_name(f"{p.stem}-{learner}{p.suffix or '.json'}"))
 
 
 # ------------------------------------------------------------------ the command line
@@ -416,7 +452,9 @@ def run_for_cli(scenario: RobotScenario, learners: Sequence[str], seed: int, arg
         jsonl.parent.mkdir(parents=True, exist_ok=True)
         paths = lambda keys: opts.recording_paths(keys, scenario.name, seed)  # noqa: E731
     doc = run_robot(scenario, learners, seed, executor=executor, jsonl_path=jsonl,
-                    resume=resume, progress=progress, record_paths=paths)
+                    resume=resume, progress=progress, record_paths=paths,
+                    library_in=getattr(args, "library", None),
+                    library_out=getattr(args, "save_library", None))
     from .robot_report import format_robot
 
     text = format_robot(doc, scenario)
