@@ -178,3 +178,22 @@ def test_a_saved_library_lets_the_next_session_start_trained(tmp_path, capsys):
     assert main(["run", scen, "--library", str(lib), *common]) == 2
     err = capsys.readouterr().err
     assert "Traceback" not in err and "lib.json" in err
+
+
+def test_an_unstable_grasp_simulation_stops_with_a_clear_error(monkeypatch):
+    """A grasp whose simulation raised MuJoCo warnings is never learned from."""
+    from cslearn.errors import SimulationError
+    from hero_sim.experiments.probe import RobotEnvironment
+    from hero_sim.hands.grasping import GraspOutcome
+    from hero_sim.hands.referee import Referee
+    from hero_sim.world.catalog import get_object
+
+    def unstable(self, obj, procedure, theta_deg, placement=None):
+        return GraspOutcome(True, None, 0.1, 5.0, 0.0, procedure=procedure,
+                            theta_deg=theta_deg, warnings={"mjWARN_BADQACC": 1})
+
+    monkeypatch.setattr(Referee, "attempt", unstable)
+    env = RobotEnvironment({"soda-can-upright": get_object("soda-can-upright")},
+                           noise=False, grasp_costs="table5")
+    with pytest.raises(SimulationError, match="soda-can-upright.*unstable.*BADQACC"):
+        env.grasp("soda-can-upright", "Front-Wrap", 0)

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from cslearn.errors import SimulationError
 from cslearn.features import Feature
 from cslearn.probe import Attempt, Measurement
 from hero_sim.units import in_to_m
@@ -227,6 +228,14 @@ class RobotEnvironment:
             t0 = time.perf_counter()
             out = self.referee().attempt(self.objects[slug], procedure, theta)
             self.timing["physics"] += time.perf_counter() - t0
+            if out.warnings:
+                # An unstable simulation's verdict is no verdict: stop rather than learn it.
+                raise SimulationError(
+                    f"the simulation of {procedure} from {theta} deg on object {slug!r} went "
+                    f"unstable (MuJoCo warnings: {', '.join(sorted(out.warnings))}); check the "
+                    f"object's dimensions and mass (for a scenario's [[objects]]), and run "
+                    f"'cshero grasp-matrix --objects {slug}' to see it alone. Finished runs "
+                    f"are kept (--resume continues the sweep)")
             rec = GraspRecord(success=bool(out.success), cause=out.cause or "")
             k.grasps[(procedure, theta)] = rec
         return rec
