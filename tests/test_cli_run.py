@@ -13,8 +13,9 @@ KEYS = {"avg_cost", "total_errors", "examples", "library_size", "total_cost",
 @pytest.fixture(scope="module")
 def simple_doc(tmp_path_factory):
     path = tmp_path_factory.mktemp("out") / "simple.json"
-    assert main(["run", "simple_example", "--json", str(path)]) == 0
-    return json.loads(path.read_text())
+    rrd = path.with_suffix(".rrd")
+    assert main(["run", "simple_example", "--json", str(path), "--rrd", str(rrd)]) == 0
+    return json.loads(path.read_text()) | {"_rrd": str(rrd)}
 
 
 def test_simple_example_document(simple_doc):
@@ -29,8 +30,23 @@ def test_simple_example_document(simple_doc):
     assert simple_doc["learners"]["id3"]["total_cost"] == 3000
 
 
+def test_simple_example_is_recorded_object_by_object(simple_doc):
+    """The first learner's run (cs-id3) is recorded: one object per trace entry, every
+    measurement and every attempt in the log."""
+    from hero_sim.experiments.recording import read_recording
+
+    rec = read_recording(simple_doc["_rrd"])
+    trace = simple_doc["learners"]["cs-id3"]["trace"]
+    assert rec["objects"] == list(range(len(trace)))
+    texts = [line["text"] for line in rec["log"]]
+    assert sum(t.startswith("grasp ") for t in texts) == sum(len(i["attempts"]) for i in trace)
+    assert sum(t.startswith("measure ") for t in texts) == sum(len(i["measured"]) for i in trace)
+    assert rec["plots"]["cumulative_errors"][-1] == simple_doc["learners"]["cs-id3"]["total_errors"]
+
+
 def test_json_to_stdout_and_tables_to_stderr(capsys):
-    assert main(["run", "simple_example", "--learner", "id3", "--json", "-", "--seed", "3"]) == 0
+    assert main(["run", "simple_example", "--learner", "id3", "--json", "-", "--seed", "3",
+                 "--no-rrd"]) == 0
     out, err = capsys.readouterr()
     doc = json.loads(out)
     assert doc["seed"] == 3 and list(doc["learners"]) == ["id3"]
@@ -41,7 +57,7 @@ def test_synthetic_grid_cells(tmp_path, capsys):
     path = tmp_path / "grid.toml"
     path.write_text('kind = "synthetic"\nconcept = "A and (B or not C)"\nirrelevant = [0, 1]\n'
                     'cost_conditions = [3]\nruns = 1\nwindow = 20\nmax_objects = 300\n')
-    assert main(["run", str(path), "--json", "-"]) == 0
+    assert main(["run", str(path), "--json", "-", "--no-rrd"]) == 0
     out, err = capsys.readouterr()
     doc = json.loads(out)
     assert [(c["irrelevant"], c["cost_condition"]) for c in doc["cells"]] == [(0, 3), (1, 3)]

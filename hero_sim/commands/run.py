@@ -63,10 +63,7 @@ def main(args: argparse.Namespace) -> int:
     scenario = dataclasses.replace(scenario, seed=seed)
     module_name, func_name = KIND_RUNNERS[scenario.kind].split(":")
     runner = getattr(importlib.import_module(module_name), func_name)
-    if scenario.kind == "robot":
-        doc, text = runner(scenario, learners, seed, args)
-    else:
-        doc, text = runner(scenario, learners, seed)
+    doc, text = runner(scenario, learners, seed, args)
     human = sys.stderr if args.json == "-" else sys.stdout
     res.print_human(text, human)
     if args.json:
@@ -76,11 +73,34 @@ def main(args: argparse.Namespace) -> int:
     return 0
 
 
-def _run_simple(scenario, learners, seed):
+def _record_table_runs(scenario, seed, results, args) -> list[str]:
+    """Recordings of table-driven runs under the --rrd/--no-rrd/--record-first policy."""
+    if args is None:
+        return []
+    from hero_sim.experiments.sweep import sweep_options
+    from hero_sim.experiments.table_recording import record_run
+
+    keys = list(results)
+    paths = sweep_options(args).recording_paths(keys, scenario.name, seed)
+    written = []
+    for i, (key, path) in enumerate(zip(keys, paths)):
+        if path is not None:
+            written.append(str(record_run(path, scenario.name, seed, results[key], run_index=i)))
+    return written
+
+
+def _recorded_note(paths) -> str:
+    return "".join(f"\nrecording: {p} (replay it with: rerun {p})" for p in paths)
+
+
+def _run_simple(scenario, learners, seed, args=None):
     from hero_sim.experiments import results as res
     from hero_sim.experiments.table_runs import run_simple
 
     doc, runs = run_simple(scenario, learners, seed)
+    recordings = _record_table_runs(scenario, seed, runs, args)
+    if recordings:
+        doc["recordings"] = recordings
     parts = [f"{scenario.name}: {scenario.description}".rstrip(": "), ""]
     for name in learners:
         parts.append(res.format_trace(name, doc["learners"][name], runs[name].prefix))
@@ -88,15 +108,23 @@ def _run_simple(scenario, learners, seed):
     parts.append("Prior to convergence (window "
                  f"{scenario.window} objects without error or description change):")
     parts.append(res.format_learners(doc["learners"]))
-    return doc, "\n".join(parts)
+    return doc, "\n".join(parts) + _recorded_note(doc.get("recordings", []))
 
 
-def _run_synthetic(scenario, learners, seed):
+def _run_synthetic(scenario, learners, seed, args=None):
     from hero_sim.experiments import results as res
     from hero_sim.experiments.table_runs import run_synthetic, stderr_progress
 
     progress = stderr_progress()
-    doc, seconds = run_synthetic(scenario, learners, seed, progress)
+    first: dict = {}  # run key -> RunResult, in run order (the recording policy picks)
+
+    def keep(key, result):
+        first.setdefault(key, result)
+
+    doc, seconds = run_synthetic(scenario, learners, seed, progress, on_run=keep)
+    recordings = _record_table_runs(scenario, seed, first, args)
+    if recordings:
+        doc["recordings"] = recordings
     if progress:
         sys.stderr.write("\n")
     parts = [f"{scenario.name}: {scenario.description}".rstrip(": "),
@@ -110,4 +138,4 @@ def _run_synthetic(scenario, learners, seed):
     else:
         parts.append(res.format_learners(doc["learners"], doc.get("optimal_cost")))
     parts.append(f"wall time {seconds:.1f} s")
-    return doc, "\n".join(parts)
+    return doc, "\n".join(parts) + _recorded_note(doc.get("recordings", []))

@@ -53,7 +53,8 @@ def run_simple(scenario: SimpleScenario, learners: Sequence[str], seed: int,
     return doc, runs
 
 
-def _synthetic_runs(scenario, learners, make_domain, cell_key, seed, progress, counter):
+def _synthetic_runs(scenario, learners, make_domain, cell_key, seed, progress, counter,
+                    on_run=None):
     out: dict[str, list[RunResult]] = {n: [] for n in learners}
     optimal = []
     for r in range(scenario.runs):
@@ -67,6 +68,9 @@ def _synthetic_runs(scenario, learners, make_domain, cell_key, seed, progress, c
                 window=scenario.window, max_objects=scenario.max_objects,
             )
             out[name].append(result)
+            if on_run is not None:
+                cell = "-".join(map(str, cell_key))
+                on_run(f"{cell + '/' if cell else ''}{name}/run{r}", result)
             counter[0] += 1
             if progress:
                 progress(f"[{counter[0]}/{counter[1]}] {cell_key} run {r + 1} {name}: "
@@ -76,8 +80,11 @@ def _synthetic_runs(scenario, learners, make_domain, cell_key, seed, progress, c
 
 
 def run_synthetic(scenario: SyntheticScenario, learners: Sequence[str], seed: int,
-                  progress: Progress | None = None) -> tuple[dict, float]:
-    """The paper's grid (``cells``) or one domain with fixed costs (``learners``)."""
+                  progress: Progress | None = None, on_run=None) -> tuple[dict, float]:
+    """The paper's grid (``cells``) or one domain with fixed costs (``learners``).
+
+    ``on_run(key, result)`` is called with every finished run (for recordings).
+    """
     concept = parse_concept(scenario.concept)
     start = time.perf_counter()
     if scenario.is_grid:
@@ -89,7 +96,7 @@ def run_synthetic(scenario: SyntheticScenario, learners: Sequence[str], seed: in
                 runs, optimal = _synthetic_runs(
                     scenario, learners,
                     lambda rng, irr=irr, cond=cond: grid_domain(concept, irr, cond, rng),
-                    (irr, cond), seed, progress, counter,
+                    (irr, cond), seed, progress, counter, on_run,
                 )
                 cells.append({
                     "irrelevant": irr, "cost_condition": cond, "optimal_cost": optimal,
@@ -102,7 +109,7 @@ def run_synthetic(scenario: SyntheticScenario, learners: Sequence[str], seed: in
         counter = [0, scenario.runs * len(learners)]
         runs, optimal = _synthetic_runs(
             scenario, learners, lambda rng: SyntheticDomain(concept, features), (), seed,
-            progress, counter,
+            progress, counter, on_run,
         )
         blocks = {n: res.learner_block(runs[n]) for n in learners}
         doc = res.document(scenario.name, "synthetic", seed, blocks, optimal_cost=optimal)
