@@ -131,8 +131,9 @@ def test_cli_runs_writes_the_document_and_a_recording(tmp_path, capsys):
         assert any(p == path or p.startswith(path + "/") for p in rec["entity_paths"]), path
     assert rec["objects"] == list(range(len(trace)))
     # Every measured procedure's pings are in the recording; every grasp attempt is logged.
-    procedures = {p for item in trace for p in item["procedures"]}
-    assert procedures == {p["procedure"] for p in rec["pings"]}
+    # Every procedure the trace says ran on an object has its pings on that object's index.
+    ran = {(item["index"] - 1, p) for item in trace for p in item["procedures"]}
+    assert ran == {(p["object"], p["procedure"]) for p in rec["pings"]}
     n_attempts = sum(len(item["grasps"]) for item in trace)
     assert sum(line["text"].startswith("grasp ") for line in rec["log"]) == n_attempts
 
