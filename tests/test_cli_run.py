@@ -76,3 +76,18 @@ def test_user_mistakes_exit_2_without_traceback(capsys, argv, words):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert words in err and "Traceback" not in err
+
+
+def test_synthetic_grid_in_a_process_pool_equals_serial(tmp_path):
+    """The grid's cells run as a sweep (--workers 2): same cells as in-process, streamed."""
+    path = tmp_path / "grid.toml"
+    path.write_text('kind = "synthetic"\nconcept = "A and B"\nirrelevant = [0, 1]\n'
+                    'cost_conditions = [2]\nruns = 1\nwindow = 20\nmax_objects = 200\n')
+    serial, pooled = tmp_path / "serial.json", tmp_path / "pooled.json"
+    assert main(["run", str(path), "--json", str(serial), "--workers", "1", "--no-rrd"]) == 0
+    assert main(["run", str(path), "--json", str(pooled), "--workers", "2", "--no-rrd",
+                 "--quiet"]) == 0
+    a, b = json.loads(serial.read_text()), json.loads(pooled.read_text())
+    assert a["cells"] == b["cells"] and len(a["cells"]) == 2
+    lines = (tmp_path / "pooled.jsonl").read_text().splitlines()
+    assert len(lines) == 1 + 2  # header + one line per cell

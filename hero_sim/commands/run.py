@@ -115,13 +115,32 @@ def _run_synthetic(scenario, learners, seed, args=None):
     from hero_sim.experiments import results as res
     from hero_sim.experiments.table_runs import run_synthetic, stderr_progress
 
-    progress = stderr_progress()
+    from hero_sim.experiments.table_runs import first_grid_runs
+
     first: dict = {}  # run key -> RunResult, in run order (the recording policy picks)
 
     def keep(key, result):
         first.setdefault(key, result)
 
-    doc, seconds = run_synthetic(scenario, learners, seed, progress, on_run=keep)
+    executor, jsonl, resume, quiet = None, None, False, False
+    if args is not None and scenario.is_grid:
+        from pathlib import Path
+
+        from hero_sim.experiments.sweep import jsonl_path_for, sweep_options
+
+        opts = sweep_options(args)
+        quiet, resume = opts.quiet, opts.resume
+        if (opts.workers or 0) != 1:
+            executor = opts.make_executor()
+            target = args.json if args.json and args.json != "-" else f"runs/{scenario.name}-{seed}.json"
+            jsonl = jsonl_path_for(target)
+            Path(jsonl).parent.mkdir(parents=True, exist_ok=True)
+    progress = None if executor is not None or quiet else stderr_progress()
+    doc, seconds = run_synthetic(scenario, learners, seed, progress, on_run=keep,
+                                 executor=executor, jsonl_path=jsonl, resume=resume,
+                                 show_progress=not quiet)
+    if executor is not None and args is not None and not args.no_rrd:
+        first = first_grid_runs(scenario, learners, seed)  # the pool kept no records
     recordings = _record_table_runs(scenario, seed, first, args)
     if recordings:
         doc["recordings"] = recordings

@@ -9,9 +9,11 @@ be rerun alone. With ``[costs]`` the keys are ``[seed, r, 0]`` and ``[seed, r, 1
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -79,14 +81,69 @@ def _synthetic_runs(scenario, learners, make_domain, cell_key, seed, progress, c
     return out, (float(np.mean(opt)) if opt else None)
 
 
+@dataclass(frozen=True)
+class CellSpec:
+    """One cell of the synthetic grid, as a sweep run (picklable)."""
+
+    key: str
+    scenario: SyntheticScenario
+    learners: tuple[str, ...]
+    seed: int
+    irrelevant: int
+    cost_condition: int
+
+
+def synthetic_cell(spec: CellSpec) -> dict:
+    """Every run of one grid cell, for every learner: the cell's block (JSON-ready)."""
+    concept = parse_concept(spec.scenario.concept)
+    irr, cond = spec.irrelevant, spec.cost_condition
+    runs, optimal = _synthetic_runs(
+        spec.scenario, spec.learners, lambda rng: grid_domain(concept, irr, cond, rng),
+        (irr, cond), spec.seed, None, [0, 0],
+    )
+    return {"irrelevant": irr, "cost_condition": cond, "optimal_cost": optimal,
+            "learners": {n: res.learner_block(runs[n], with_trace=False) for n in spec.learners}}
+
+
+def first_grid_runs(scenario: SyntheticScenario, learners: Sequence[str], seed: int
+                    ) -> dict[str, RunResult]:
+    """Run 0 of the grid's first cell for each learner, as the sweep ran it (same seeds):
+    what a recording shows when the grid ran in a pool."""
+    concept = parse_concept(scenario.concept)
+    irr, cond = scenario.irrelevant[0], scenario.cost_conditions[0]
+    one = dataclasses.replace(scenario, runs=1)
+    kept: dict[str, RunResult] = {}
+    _synthetic_runs(one, learners, lambda rng: grid_domain(concept, irr, cond, rng), (irr, cond),
+                    seed, None, [0, 0], on_run=lambda key, result: kept.setdefault(key, result))
+    return kept
+
+
 def run_synthetic(scenario: SyntheticScenario, learners: Sequence[str], seed: int,
-                  progress: Progress | None = None, on_run=None) -> tuple[dict, float]:
+                  progress: Progress | None = None, on_run=None, executor=None,
+                  jsonl_path=None, resume: bool = False, show_progress: bool = False
+                  ) -> tuple[dict, float]:
     """The paper's grid (``cells``) or one domain with fixed costs (``learners``).
 
-    ``on_run(key, result)`` is called with every finished run (for recordings).
+    ``on_run(key, result)`` is called with every finished run (for recordings) when the
+    runs happen in this process. With an ``executor`` (see
+    :mod:`hero_sim.experiments.sweep`), the grid's cells are the runs of a sweep:
+    parallel, streamed to ``jsonl_path`` and resumable; ``on_run`` is then not called.
     """
     concept = parse_concept(scenario.concept)
     start = time.perf_counter()
+    if scenario.is_grid and executor is not None:
+        from .sweep import run_sweep
+
+        specs = [CellSpec(key=f"cell-{irr}-{cond}", scenario=scenario, learners=tuple(learners),
+                          seed=seed, irrelevant=irr, cost_condition=cond)
+                 for irr in scenario.irrelevant for cond in scenario.cost_conditions]
+        cells = run_sweep(specs, synthetic_cell, executor, jsonl_path, resume=resume,
+                          progress=show_progress,
+                          sweep={"scenario": scenario.name, "seed": seed,
+                                 "learners": list(learners)})
+        doc = res.document(scenario.name, "synthetic", seed, {}, cells,
+                           statements=paper_statements(cells))
+        return doc, time.perf_counter() - start
     if scenario.is_grid:
         cells = []
         counter = [0, len(scenario.irrelevant) * len(scenario.cost_conditions)
