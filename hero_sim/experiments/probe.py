@@ -211,9 +211,9 @@ class RobotEnvironment:
         from hero_sim.senses import procedures
 
         world = self.world(slug)
+        sighting = self.sighting(slug)  # (timed on its own: keep it out of this interval)
         t0 = time.perf_counter()
-        result = procedures.run_procedure(world, group, self.sighting(slug), rng=rng,
-                                          noise=self.noise)
+        result = procedures.run_procedure(world, group, sighting, rng=rng, noise=self.noise)
         self.timing["raycast"] += time.perf_counter() - t0
         values = dict(result.values)
         if not self.noise:
