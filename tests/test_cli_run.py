@@ -57,7 +57,7 @@ def test_synthetic_grid_cells(tmp_path, capsys):
     path = tmp_path / "grid.toml"
     path.write_text('kind = "synthetic"\nconcept = "A and (B or not C)"\nirrelevant = [0, 1]\n'
                     'cost_conditions = [3]\nruns = 1\nwindow = 20\nmax_objects = 300\n')
-    assert main(["run", str(path), "--json", "-", "--no-rrd"]) == 0
+    assert main(["run", str(path), "--json", "-", "--no-rrd", "--workers", "1"]) == 0
     out, err = capsys.readouterr()
     doc = json.loads(out)
     assert [(c["irrelevant"], c["cost_condition"]) for c in doc["cells"]] == [(0, 3), (1, 3)]
