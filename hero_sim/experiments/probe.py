@@ -136,7 +136,7 @@ class RobotEnvironment:
         self.labels = grasp_labels()
         self.positions = {f.name: parse_position(f.group_key) for f in self.features}
         self.stands: dict[str, dict] = {}  # object -> sensing position -> base pose
-        self.moves: dict = {}  # (object, (from pose, to pose)) -> seconds
+        self.moves: dict = {}  # (object, from pose, to pose) -> seconds of moving
         self._sightings: dict[str, object] = {}
         self._referee = None
         self.frames = None
@@ -149,6 +149,15 @@ class RobotEnvironment:
         # Wall seconds spent in grasp physics and in ray casting (sonar, vision).
         # ("probe": all time inside the probe's methods, physics and ray casts included.)
         self.timing = {"physics": 0.0, "raycast": 0.0, "probe": 0.0}
+
+    @contextlib.contextmanager
+    def timed(self, bucket: str):
+        """Add the wall time of the ``with`` block to ``timing[bucket]``."""
+        t0 = time.perf_counter()
+        try:
+            yield
+        finally:
+            self.timing[bucket] += time.perf_counter() - t0
 
     @contextlib.contextmanager
     def unobserved(self):
@@ -173,9 +182,8 @@ class RobotEnvironment:
         if s is None:
             from hero_sim.senses import vision
 
-            t0 = time.perf_counter()
-            s = vision.observe(self.world(slug))
-            self.timing["raycast"] += time.perf_counter() - t0
+            with self.timed("raycast"):
+                s = vision.observe(self.world(slug))
             self._sightings[slug] = s
             self.referee().share_sighting(self.objects[slug], s)
         return s
@@ -212,9 +220,8 @@ class RobotEnvironment:
 
         world = self.world(slug)
         sighting = self.sighting(slug)  # (timed on its own: keep it out of this interval)
-        t0 = time.perf_counter()
-        result = procedures.run_procedure(world, group, sighting, rng=rng, noise=self.noise)
-        self.timing["raycast"] += time.perf_counter() - t0
+        with self.timed("raycast"):
+            result = procedures.run_procedure(world, group, sighting, rng=rng, noise=self.noise)
         values = dict(result.values)
         if not self.noise:
             k.sensed.setdefault(group, values)
@@ -225,9 +232,8 @@ class RobotEnvironment:
         k = self.known(slug)
         rec = k.grasps.get((procedure, theta))
         if rec is None:
-            t0 = time.perf_counter()
-            out = self.referee().attempt(self.objects[slug], procedure, theta)
-            self.timing["physics"] += time.perf_counter() - t0
+            with self.timed("physics"):
+                out = self.referee().attempt(self.objects[slug], procedure, theta)
             if out.warnings:
                 # An unstable simulation's verdict is no verdict: stop rather than learn it.
                 raise SimulationError(
@@ -259,9 +265,8 @@ class RobotEnvironment:
             def on_frame(data) -> None:
                 trajectory.append((float(data.time), data.xpos[ids].copy(), data.xquat[ids].copy()))
 
-            t0 = time.perf_counter()
-            out = referee.replay(self.objects[slug], procedure, theta, on_frame)
-            self.timing["physics"] += time.perf_counter() - t0
+            with self.timed("physics"):
+                out = referee.replay(self.objects[slug], procedure, theta, on_frame)
             k = self.known(slug).grasps.get((procedure, theta))
             if k is not None and (k.success, k.cause) != (bool(out.success), out.cause or ""):
                 raise RuntimeError(f"replay of {procedure} from {theta} deg on {slug} "
@@ -298,9 +303,8 @@ class RobotProbe:
 
     def __init__(self, env: RobotEnvironment, slug: str, start: tuple[float, float],
                  rng: np.random.Generator):
-        t0 = time.perf_counter()
-        self._setup(env, slug, start, rng)
-        env.timing["probe"] += time.perf_counter() - t0
+        with env.timed("probe"):
+            self._setup(env, slug, start, rng)
 
     def _setup(self, env, slug, start, rng) -> None:
         from hero_sim.hands import motion
@@ -312,7 +316,6 @@ class RobotProbe:
         self.k = env.known(slug)
         self._obstacle = motion.obstacle_of(self.k)
         self._stands = env.stands.setdefault(slug, {})  # sensing position -> base pose
-        self._move_memo: dict[Pose, float] = {}  # target pose -> seconds, from self.pose
         d, t = start
         self.pose: Pose = self._stand(in_to_m(d) - self.k.near_face(t), t)
         self.position = f"{d:g}in,{t:g}deg (start)"
@@ -338,14 +341,25 @@ class RobotProbe:
             pose = self._stands[key] = tuple(self._motion.stand_pose(self.k, beyond_face_m, theta))
         return pose
 
-    def _move_seconds(self, target: Pose) -> float:
-        if target == self.pose:
+    def _move_between(self, here: Pose, target: Pose) -> float:
+        """Seconds the base needs from ``here`` to ``target`` (memoised per object)."""
+        if here == target:
             return 0.0  # already standing there
-        seconds = self._move_memo.get(target)
+        key = (self.name, here, target)
+        seconds = self.env.moves.get(key)
         if seconds is None:
-            seconds = float(self._motion.move_cost(self.pose, target, self._obstacle).seconds)
-            self._move_memo[target] = seconds
+            seconds = self.env.moves[key] = float(
+                self._motion.move_cost(here, target, self._obstacle).seconds)
         return seconds
+
+    def _move_seconds(self, target: Pose) -> float:
+        return self._move_between(self.pose, target)
+
+    def position_move_seconds(self, a: tuple[float, float] | None, b: tuple[float, float]) -> float:
+        """Seconds from sensing position ``a`` (d in, theta deg; None: where the robot
+        stands) to sensing position ``b`` -- the branch costs of figure 12."""
+        here = self.pose if a is None else self._stand(in_to_m(a[0]), a[1])
+        return self._move_between(here, self._stand(in_to_m(b[0]), b[1]))
 
     def _move(self, target: Pose, label: str) -> float:
         seconds = self._move_seconds(target)
@@ -358,7 +372,6 @@ class RobotProbe:
                                      self.env.clock, seconds)
             self.env.clock += seconds
         self.pose, self.position = target, label
-        self._move_memo.clear()  # moving costs are from where the robot stands
         return seconds
 
     def _sensing_target(self, feature: Feature) -> tuple[Pose, str]:
@@ -377,34 +390,19 @@ class RobotProbe:
                                             for t in tested):
             return 0.0
         here = self._sensing_target(self._by_name[tested[-1]])[0] if tested else self.pose
-        target, _ = self._sensing_target(f)
-        if here == target:
-            return float(f.cost)
-        key = (here, target)
-        seconds = self.env.moves.get((self.name, key))
-        if seconds is None:
-            seconds = float(self._motion.move_cost(here, target, self._obstacle).seconds)
-            self.env.moves[(self.name, key)] = seconds
-        return float(f.cost) + seconds
+        return float(f.cost) + self._move_between(here, self._sensing_target(f)[0])
 
     # ------------------------------------------------------------------ Probe
     def cost(self, feature: str) -> float:
-        t0 = time.perf_counter()
-        f = self._by_name[feature]
-        if f.group_key in self._paid:
-            c = 0.0
-        else:
-            target, _ = self._sensing_target(f)
-            c = float(f.cost) + self._move_seconds(target)
-        self.env.timing["probe"] += time.perf_counter() - t0
-        return c
+        with self.env.timed("probe"):
+            f = self._by_name[feature]
+            if f.group_key in self._paid:
+                return 0.0
+            return float(f.cost) + self._move_seconds(self._sensing_target(f)[0])
 
     def measure(self, feature: str) -> Measurement:
-        t0 = time.perf_counter()
-        try:
+        with self.env.timed("probe"):
             return self._measure(feature)
-        finally:
-            self.env.timing["probe"] += time.perf_counter() - t0
 
     def _measure(self, feature: str) -> Measurement:
         f = self._by_name[feature]
@@ -438,11 +436,8 @@ class RobotProbe:
             revealed={k: v for k, v in values.items() if k != feature}))
 
     def attempt(self, label: str) -> Attempt:
-        t0 = time.perf_counter()
-        try:
+        with self.env.timed("probe"):
             return self._attempt(label)
-        finally:
-            self.env.timing["probe"] += time.perf_counter() - t0
 
     def _attempt(self, label: str) -> Attempt:
         procedure, theta = parse_grasp_label(label)

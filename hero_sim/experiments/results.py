@@ -82,13 +82,19 @@ def _sd(values: Sequence[float | None]) -> float | None:
     return float(np.std(vals)) if vals else None
 
 
+def metrics_block(per_run: Sequence[Mapping]) -> dict:
+    """Means and standard deviations of :data:`METRICS` over runs' ``metrics()`` dicts,
+    with the counts of runs and of converged runs."""
+    block: dict = {m: _mean([p[m] for p in per_run]) for m in METRICS}
+    block["runs"] = len(per_run)
+    block["converged_runs"] = int(sum(bool(p["converged"]) for p in per_run))
+    block["sd"] = {m: _sd([p[m] for p in per_run]) for m in METRICS}
+    return block
+
+
 def learner_block(results: Sequence[RunResult], with_trace: bool = True) -> dict:
     """The block of one learner: metric means over ``results`` (and the first run's trace)."""
-    per_run = [r.metrics() for r in results]
-    block: dict = {m: _mean([p[m] for p in per_run]) for m in METRICS}
-    block["runs"] = len(results)
-    block["converged_runs"] = int(sum(r.converged for r in results))
-    block["sd"] = {m: _sd([p[m] for p in per_run]) for m in METRICS}
+    block = metrics_block([r.metrics() for r in results])
     if with_trace:
         block["trace"] = trace(results[0].records) if results else []
     return block

@@ -217,35 +217,30 @@ def execute_run(spec: RunSpec, observer: ev.Observer | None = None) -> dict:
     return out
 
 
-def _position_mover(p: RobotProbe):
-    """Moving seconds between sensing positions (d, theta) of ``p``'s object; from None
-    means from where the robot stands now."""
-    from hero_sim.hands import motion
+def _tree_snapshot(env: RobotEnvironment, learner, p: RobotProbe, index: int,
+                   title: str, no_tree: str) -> ev.TreeSnapshot:
+    """The full tree ``learner`` would use for ``p``'s object from where the robot stands
+    (figure 12); ``no_tree`` titles the snapshot when it keeps none."""
+    from .tree_view import snapshot
 
-    def move_seconds(a, b):
-        begin = p.pose if a is None else motion.base_pose_for(p.k, *a)
-        end = motion.base_pose_for(p.k, *b)
-        if np.allclose(begin, end, atol=1e-9):
-            return 0.0
-        return float(motion.move_cost(begin, end, motion.obstacle_of(p.k)).seconds)
+    tree = None
+    if hasattr(learner, "tree") and len(learner.library):
+        from cslearn.tree import build_tree
 
-    return move_seconds
+        tree = build_tree(learner.library, learner.measure, cost_fn=p.cost)
+    return snapshot(tree, {f.name: f for f in env.features}, index, p.position_move_seconds,
+                    title if tree is not None else no_tree)
 
 
 def _learned(env: RobotEnvironment, learner, slug: str, start) -> str:
     """What the learner knows at the end: its tree as seen from ``start`` (figure 12)."""
-    from .tree_view import snapshot
-
-    if not hasattr(learner, "tree") or not len(learner.library):
-        return f"{learner.name}: {len(learner.library)} saved examples"
-    from cslearn.tree import build_tree
-
     p = RobotProbe(env, slug, start, np.random.default_rng(0))
-    tree = build_tree(learner.library, learner.measure, cost_fn=p.cost)
-    move_seconds = _position_mover(p)
-    title = (f"{learner.name}'s tree from {len(learner.library)} saved descriptions, for a "
-             f"robot starting at {start[0]:g} in, {start[1]:g} deg:")
-    return snapshot(tree, {f.name: f for f in env.features}, 0, move_seconds, title).text
+    n = len(learner.library)
+    return _tree_snapshot(
+        env, learner, p, 0,
+        f"{learner.name}'s tree from {n} saved descriptions, for a robot starting at "
+        f"{start[0]:g} in, {start[1]:g} deg:",
+        f"{learner.name}: {n} saved examples").text
 
 
 def _tee(*observers):
@@ -271,7 +266,6 @@ def _announce_run(obs, env: RobotEnvironment, spec: RunSpec, order: list[str]) -
 def _announce_object(obs, env: RobotEnvironment, learner, p: RobotProbe, i: int) -> None:
     """The object's mesh, what vision saw, the robot at its start, the tree in use."""
     from .scene_meshes import object_mesh
-    from .tree_view import snapshot
 
     world = env.world(p.name)
     obs(ev.ObjectStarted(index=i, slug=p.name, sim_time=env.clock, cost_so_far=env.clock,
@@ -287,16 +281,10 @@ def _announce_object(obs, env: RobotEnvironment, learner, p: RobotProbe, i: int)
                            center=tuple(s.center), axis_deg=float(s.axis_deg)))
     world.robot.set_base_pose(*p.pose)
     env.frames.frame(world, env.clock)
-    tree = None
-    if hasattr(learner, "tree") and len(learner.library):
-        from cslearn.tree import build_tree
-
-        tree = build_tree(learner.library, learner.measure, cost_fn=p.cost)
-    move_seconds = _position_mover(p)
-    title = (f"{learner.name}: tree from {len(learner.library)} saved descriptions, "
-             f"robot at {p.position}") if tree is not None else \
-        f"{learner.name}: {len(learner.library)} saved examples (no tree)"
-    obs(snapshot(tree, {f.name: f for f in env.features}, i, move_seconds, title))
+    n = len(learner.library)
+    obs(_tree_snapshot(env, learner, p, i,
+                       f"{learner.name}: tree from {n} saved descriptions, robot at {p.position}",
+                       f"{learner.name}: {n} saved examples (no tree)"))
 
 
 def _test_phase(spec: RunSpec, env: RobotEnvironment, learner, obs=None,
@@ -333,13 +321,10 @@ def _test_phase(spec: RunSpec, env: RobotEnvironment, learner, obs=None,
 
 # ------------------------------------------------------------------ the whole scenario
 def _block(results: Sequence[dict]) -> dict:
-    from .results import METRICS, _mean, _sd
+    """One learner's block over its runs' results (dicts from :func:`execute_run`)."""
+    from .results import _mean, metrics_block
 
-    per_run = [r["metrics"] for r in results]
-    block: dict = {m: _mean([p[m] for p in per_run]) for m in METRICS}
-    block["runs"] = len(results)
-    block["converged_runs"] = int(sum(bool(p["converged"]) for p in per_run))
-    block["sd"] = {m: _sd([p[m] for p in per_run]) for m in METRICS}
+    block = metrics_block([r["metrics"] for r in results])
     traced = [r for r in results if "trace" in r]
     block["trace"] = traced[0]["trace"] if traced else []
     if traced and traced[0].get("learned"):
@@ -347,8 +332,7 @@ def _block(results: Sequence[dict]) -> dict:
     tests = [r["test"] for r in results if "test" in r]
     if tests:
         block["test"] = {
-            "objects": tests[0]["objects"] if len(tests) == 1 else
-            [o for t in tests for o in t["objects"]],
+            "objects": [o for t in tests for o in t["objects"]],
             "first_attempt_success": _mean([t["first_attempt_success"] for t in tests]),
             "overall_success": _mean([t["overall_success"] for t in tests]),
             "count": tests[0]["count"],
