@@ -20,7 +20,9 @@ Following a measured value down the tree:
 
 The lazy CS-ID3 path and the full tree built here use the same functions, so the tree a
 learner would build from its library classifies exactly as the learner does when costs
-do not depend on state.
+do not depend on state -- up to a value that matches nothing with ``fallback="nearest"``:
+there the lazy path re-selects from the root (:mod:`cslearn.learners.cs_id3`), which a
+static tree cannot, and the full tree takes the nearest branch where it stands.
 """
 
 from __future__ import annotations
@@ -240,6 +242,7 @@ class Follow:
     idx: np.ndarray
     leaf: bool
     code: int | None = None  # the branch followed (None for a fallback leaf)
+    nearest: bool = False  # the branch of the nearest value: none matched within the error
 
 
 def follow(
@@ -258,7 +261,7 @@ def follow(
             vals = library.nums[idx[known], col]
             nearest = int(np.argmin(np.abs(vals - float(value))))
             target = codes[known][nearest]
-            return Follow(idx[codes == target], False, int(target))
+            return Follow(idx[codes == target], False, int(target), nearest=True)
     unknown = idx[codes == UNKNOWN]
     if unknown.size:
         return Follow(unknown, True)

@@ -105,6 +105,65 @@ def test_cs_id3_lazy_path_uses_the_same_fallbacks():
         assert rec.predicted == want
 
 
+def test_cs_id3_reselects_from_the_root_when_nothing_matches():
+    """Table 6, step 3f: when no saved description matches a value within its expected
+    error, go back to step 2 with nearest matching; the known features (now free) are
+    re-selected first, so the path starts at the most informative of them."""
+    from cslearn.framework import run_object
+    from cslearn.learners import make_learner
+
+    feats = [Feature("a", Kind.NUMERIC, 1.0, error=0.5, high=10),
+             Feature("b", Kind.NUMERIC, 10.0, error=0.5, high=10)]
+    rows = [({"a": 1, "b": 1}, "X"), ({"a": 1, "b": 5}, "Y"),
+            ({"a": 5, "b": 9}, "Z"), ({"a": 5, "b": 5}, "W")]
+    learner = make_learner("cs-id3", feats, fallback="nearest")
+    for v, c in rows:
+        learner.library.add(Example(v, c))
+    rec = run_object(learner, TableProbe(feats, {"a": 1, "b": 9}, "Z", ["W", "X", "Y", "Z"]))
+    # a (cheap) then b under a = 1, where b = 9 matches nothing: continuing there would
+    # take the nearest branch b = 5 (Y). Re-selected from the root, b (gain 1.5 against
+    # a's 1) comes first and 9 matches Z's branch.
+    assert [m.feature for m in rec.measurements] == ["a", "b"]
+    assert rec.predicted == "Z" and rec.cost == pytest.approx(11.0)
+
+
+def test_cs_id3_identifying_by_distance_uses_every_known_value():
+    """identify="distance" (the robot's): the examples nearest to everything known of
+    the object (Table 1, 2a; Table 2, d = 0), group-mates of the measured feature
+    included; none consistent -> the best matched (Table 6, 3f)."""
+    from cslearn.framework import run_object
+    from cslearn.learners import make_learner
+
+    feats = [Feature("h", Kind.NUMERIC, 1.0, group="scan", error=0.5, high=10),
+             Feature("d", Kind.NUMERIC, 1.0, group="scan", error=0.5, high=10),
+             Feature("w", Kind.NUMERIC, 5.0, error=0.5, high=10)]
+    rows = [({"h": 7, "d": 4}, "wrap"), ({"h": 4, "d": 9}, "pinch"),
+            ({"h": 7.2, "d": 4.1}, "wrap"), ({"h": 4.1, "d": 9.2}, "pinch")]
+    predicted = {}
+    for mode in ("path", "distance"):
+        learner = make_learner("cs-id3", feats, fallback="nearest", identify=mode)
+        for v, c in rows:
+            learner.library.add(Example(v, c))
+        # Tall like the wraps, deep like the pinches: one scan reveals both.
+        probe = TableProbe(feats, {"h": 7, "d": 9, "w": 1}, "pinch", ["pinch", "wrap"])
+        rec = run_object(learner, probe)
+        assert rec.measure_cost == pytest.approx(1.0)  # one scan, nothing else
+        predicted[mode] = rec.predicted
+    # The path tests h alone (d is as good and declared later) and lands on the wraps;
+    # by distance no example is consistent with h = 7 and d = 9, and the pinches are
+    # nearer (h off by 3 of 10) than the wraps (d off by 5 of 10).
+    assert predicted == {"path": "wrap", "distance": "pinch"}
+
+    learner = make_learner("cs-id3", feats, identify="distance")
+    for v, c in rows:
+        learner.library.add(Example(v, c))
+    rec = run_object(learner, TableProbe(feats, {"h": 4, "d": 9.1, "w": 1}, "pinch",
+                                         ["pinch", "wrap"]))
+    assert rec.predicted == "pinch"  # consistent examples exist: exactly those
+    with pytest.raises(ValueError, match="'path' or 'distance'"):
+        make_learner("cs-id3", feats, identify="tree")
+
+
 def test_cs_id3_counts_follow_examples_added_behind_its_back():
     from cslearn.framework import run_object
     from cslearn.learners import make_learner

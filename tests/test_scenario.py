@@ -39,6 +39,7 @@ SYN = 'kind = "synthetic"\nconcept = "(A and B) or (C and D)"\n'
     (SYN + "runs = 0\n[costs]\nA=1\nB=1\nC=1\nD=1\n", "runs", ">= 1"),
     (SYN + "seed = 'x'\n[costs]\nA=1\nB=1\nC=1\nD=1\n", "seed", "integer"),
     (SYN + "[params.cs-ibl]\nk = 1\n[costs]\nA=1\nB=1\nC=1\nD=1\n", "params.cs-ibl.k", "d, c"),
+    (SYN + "[params.cs-id3]\nidentify = 'tree'\n[costs]\nA=1\nB=1\nC=1\nD=1\n", "params.cs-id3", "'path' or 'distance'"),
     ('kind = "lab"\n', "kind", "synthetic"),
     ("concept = 'A'\n", "kind", "simple"),
     ("kind = = 1\n", None, "TOML"),

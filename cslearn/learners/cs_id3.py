@@ -16,9 +16,20 @@ Only the path that classifies the current object is built (lazy evaluation). The
 description compared for convergence is the full tree built from the library with the
 features' base costs (:func:`cslearn.tree.build_tree`).
 
-Options used by the robot (Table 6): ``fallback="nearest"`` follows the branch of the
-nearest numeric value when no branch matches; numeric values merge within the expected
-error in the library itself.
+Options used by the robot (Table 6): ``fallback="nearest"`` -- when a numeric value
+matches no branch within its expected error, go back to the root (step 3f, "go to 2") and
+follow the branch of the nearest value at every node from then on; the features measured
+so far cost 0 there, so they are re-selected first. Numeric values merge within the
+expected error in the library itself.
+
+``identify="distance"`` (the robot's default) identifies as the framework defines it
+(section 2, item 1; Table 2, d = 0) instead of by the path: the examples at the least
+distance from *every* value known of the object, so the values a procedure reveals with
+the selected feature (a D-Scan's Depth and Top-Hole? with its Height) count as well.
+When some examples are consistent with all of them that least distance is 0 and they
+are the ones identified; when none is, the best matched are (step 3f's nearest-neighbour
+match), and selection goes on among the features not yet known. ``"path"`` (default)
+keeps the tree path, with which section 2.1.1 comes out as printed.
 """
 
 from __future__ import annotations
@@ -38,11 +49,12 @@ class CSID3(Learner):
     """CS-ID3. Args: features; ``measure`` (a name of :data:`cslearn.measures.MEASURES`);
     ``c`` the discrimination distance (0; ``inf`` measures every feature); ``fallback``
     ``"unknown"`` or ``"nearest"``; ``tie_tolerance`` the relative score difference
-    under which two features tie and the one declared first wins."""
+    under which two features tie and the one declared first wins; ``identify``
+    ``"path"`` or ``"distance"`` (see the module doc)."""
 
     name = "cs-id3"
     CACHE_MIN = 64  # nodes with fewer examples are counted directly
-    PARAMS = ("measure", "c", "fallback", "tie_tolerance")
+    PARAMS = ("measure", "c", "fallback", "tie_tolerance", "identify")
 
     def __init__(
         self,
@@ -51,8 +63,12 @@ class CSID3(Learner):
         c: float = 0.0,
         fallback: str = "unknown",
         tie_tolerance: float = TIE_TOLERANCE,
+        identify: str = "path",
     ):
         super().__init__(features)
+        if identify not in ("path", "distance"):
+            raise ValueError(f"identify must be 'path' or 'distance', not {identify!r}")
+        self.identify_mode = identify
         self.tie_tolerance = float(tie_tolerance)
         if fallback not in ("unknown", "nearest"):
             raise ValueError(f"fallback must be 'unknown' or 'nearest', not {fallback!r}")
@@ -71,19 +87,48 @@ class CSID3(Learner):
         state.notes.clear()
 
     def identify(self, state: ObjectState) -> dict:
+        if self.identify_mode == "distance":
+            return self._identify_by_distance(state)
         notes = state.notes
         if notes.get("excluded") != state.excluded:
             # (Re)start at the root: after a failure, over the other classes only (Table 6, 4).
-            notes.update(
-                excluded=state.excluded,
-                idx=self.library.indices_without(state.excluded),
-                idx_all=np.arange(len(self.library)),
-                cand=np.arange(len(self.features)),
-                leaf=False,
-                step=None,
-                path=(),
-            )
+            notes.update(excluded=state.excluded, nearest=False)
+            self._to_root(state)
         return notes
+
+    def _identify_by_distance(self, state: ObjectState) -> dict:
+        """The framework's identification with d = 0 (section 2, Table 2): the examples at
+        the least distance from every value known of the new object -- the ones consistent
+        with all of them (distance 0) when there are any, else the best matched (Table 6,
+        step 3f: nearest-neighbour match)."""
+        lib = self.library
+        idx = lib.indices_without(state.excluded)
+        values = {k: v for k, v in state.values.items() if k in lib.index}
+        known = np.array(sorted(lib.index[k] for k in values), dtype=np.int64)
+        best = 0.0
+        if values and idx.size:
+            _, diff = lib.differences(values, idx)
+            dist = (diff**2).sum(axis=1)
+            best = float(dist.min())
+            idx = idx[dist <= best + 1e-12]
+        cand = np.setdiff1d(np.arange(len(self.features)), known)
+        # The memory key is the known (feature, value code) pairs: the same set of known
+        # values is the same node, whatever order they came in.
+        key = tuple((int(j), lib.code_of(int(j), values[self.features[j].name])) for j in known)
+        state.notes.update(idx=idx, idx_all=idx, cand=cand, leaf=False, step=None,
+                           path=key, nearest=best > 0, distance=True)
+        return state.notes
+
+    def _to_root(self, state: ObjectState) -> None:
+        """Start the path at the root, over the examples of the classes not excluded."""
+        state.notes.update(
+            idx=self.library.indices_without(state.excluded),
+            idx_all=np.arange(len(self.library)),
+            cand=np.arange(len(self.features)),
+            leaf=False,
+            step=None,
+            path=(),
+        )
 
     def predict(self, state: ObjectState, node: dict) -> str | None:
         if node["leaf"]:
@@ -94,8 +139,10 @@ class CSID3(Learner):
             # Asked now (costs depend on state), and only for features that could be chosen.
             return np.array([state.cost(self.features[j].name) for j in cand[positive]], float)
 
-        # After a failure the library differs (classes excluded): no memory of tests there.
-        memory = self.memory if not state.excluded else {}
+        # After a failure the library differs (classes excluded), and a nearest-match path
+        # is not the tree's: no memory of tests there.
+        remember = not state.excluded and not node["nearest"]
+        memory = self.memory if remember else {}
         lib = self.library
         keep = None
         if state.excluded:
@@ -103,12 +150,12 @@ class CSID3(Learner):
         if self.counts.library is not lib:  # the library object was replaced
             self.counts = CountCache(lib)
         g = None
-        if node["idx"].size > self.CACHE_MIN and cand.size:
+        if node["idx"].size > self.CACHE_MIN and cand.size and not node.get("distance"):
             table = self.counts.get(node["path"], node["idx_all"])
             g = gains_from_counts(table, cand, keep)
         step = node_step(lib, node["idx"], cand, self.measure, costs,
                          self.tie_tolerance, memory.get(node["path"]), g)
-        if step.feature is not None and not state.excluded:
+        if step.feature is not None and remember:
             self.memory[node["path"]] = step.feature
         node["step"] = step
         return step.label if step.feature is None else None
@@ -121,9 +168,18 @@ class CSID3(Learner):
 
     def measured(self, state: ObjectState, feature: str) -> None:
         node = state.notes
+        if node.get("distance"):
+            return  # identification starts again from every known value
         col = self.library.index[feature]
         value = state.values.get(feature)
         went = follow(self.library, node["idx"], col, value, self.fallback)
+        if went.nearest and not node["nearest"]:
+            # Table 6, step 3f: no saved description matches within the expected error.
+            # Go back to step 2 matching by nearest value from now on; the features
+            # measured so far cost 0, so the path is re-selected from them first.
+            node["nearest"] = True
+            self._to_root(state)
+            return
         idx_all = node["idx_all"]
         if not went.leaf:
             idx_all = idx_all[self.library.codes[idx_all, col] == went.code]

@@ -38,7 +38,7 @@ from .robot_scenario import RobotScenario
 
 #: Learner parameters the robot task uses unless the scenario's [params] says otherwise:
 #: CS-ID3 follows the nearest branch when no branch matches (Table 6, step 3f).
-ROBOT_DEFAULT_PARAMS: dict[str, dict] = {"cs-id3": {"fallback": "nearest"}}
+ROBOT_DEFAULT_PARAMS: dict[str, dict] = {"cs-id3": {"fallback": "nearest", "identify": "distance"}}
 
 
 @dataclass(frozen=True)
@@ -293,6 +293,8 @@ def _test_phase(spec: RunSpec, env: RobotEnvironment, learner, obs=None,
 
     A recording shows the test objects after the training ones on the ``object`` timeline.
     """
+    from .results import _jsonable
+
     objects, first, overall, costs = [], 0, 0, []
     for j, slug in enumerate(spec.scenario.test):
         rng = np.random.default_rng([spec.seed, 3, spec.order_index, spec.start_index, j])
@@ -313,7 +315,7 @@ def _test_phase(spec: RunSpec, env: RobotEnvironment, learner, obs=None,
         objects.append({"object": slug, "predicted": rec.predicted, "correct": rec.correct,
                         "first_attempt_success": ok_first, "success": ok_any,
                         "attempts": [a.label for a in rec.attempts], "cost": rec.cost,
-                        "procedures": p.procedures})
+                        "procedures": p.procedures, "values": {k: _jsonable(v) for k, v in rec.values.items()}})
     n = len(spec.scenario.test)
     return {"objects": objects, "first_attempt_success": first, "overall_success": overall,
             "count": n, "avg_cost": float(np.mean(costs)) if costs else None}

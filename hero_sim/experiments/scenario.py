@@ -140,6 +140,10 @@ def read_common(t: Table, name: str, kind: str, window: int, max_objects: int) -
                     raise lt.error(key, f"unknown parameter of {ln}; valid: "
                                    f"{', '.join(allowed) or '(none)'}")
                 lt.get(key, (int, float, str))
+            try:  # the learner checks its own values; no features are needed for that
+                LEARNERS[ln]([], **lt.data)
+            except (TypeError, ValueError) as e:
+                raise pt.error(ln, str(e)) from None
             params[ln] = dict(lt.data)
         pt.finish()
     return dict(
