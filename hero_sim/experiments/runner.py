@@ -315,7 +315,8 @@ def _test_phase(spec: RunSpec, env: RobotEnvironment, learner, obs=None,
         objects.append({"object": slug, "predicted": rec.predicted, "correct": rec.correct,
                         "first_attempt_success": ok_first, "success": ok_any,
                         "attempts": [a.label for a in rec.attempts], "cost": rec.cost,
-                        "procedures": p.procedures, "values": {k: _jsonable(v) for k, v in rec.values.items()}})
+                        "procedures": p.procedures,
+                        "values": {k: _jsonable(v) for k, v in rec.values.items()}})
     n = len(spec.scenario.test)
     return {"objects": objects, "first_attempt_success": first, "overall_success": overall,
             "count": n, "avg_cost": float(np.mean(costs)) if costs else None}
