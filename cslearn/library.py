@@ -191,12 +191,13 @@ class Library:
         codes[:n], nums[:n], labels[:n] = self._codes[:n], self._nums[:n], self._labels[:n]
         self._codes, self._nums, self._labels = codes, nums, labels
 
-    def indices_without(self, excluded: Iterable[str]) -> np.ndarray:
-        """Indices of the examples whose class is not in ``excluded``."""
-        idx = np.arange(len(self.examples))
+    def indices_without(self, excluded: Iterable[str], idx: np.ndarray | None = None) -> np.ndarray:
+        """Indices of the examples (of ``idx``; default all) whose class is not in ``excluded``."""
+        if idx is None:
+            idx = np.arange(len(self.examples))
         bad = [self.class_index[c] for c in excluded if c in self.class_index]
         if bad:
-            idx = idx[~np.isin(self.labels, bad)]
+            idx = idx[~np.isin(self.labels[idx], bad)]
         return idx
 
     def differences(self, values: Mapping[str, Value], idx: np.ndarray | None = None):

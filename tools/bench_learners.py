@@ -7,7 +7,8 @@ that size, decides ``--warmup`` objects untimed (a learner in use revisits its r
 paths, whose counts CS-ID3 keeps), then ``--objects`` new objects through the Table 1
 loop. Reported:
 milliseconds per object of the learner's own work (identify, predict, select,
-discriminate, update), with the probe's time subtracted.
+discriminate, update), with the probe's time subtracted. "by distance" is CS-ID3 as the
+robot runs it (``identify="distance"``).
 
 * CS-ID3 and CS-IBL libraries hold partial examples (each feature known with probability
   0.5), as they do in use; ID3's holds complete examples.
@@ -25,6 +26,7 @@ Usage: ``python tools/bench_learners.py [--sizes 100 1000 10000 100000] [--objec
 from __future__ import annotations
 
 import argparse
+import copy
 import sys
 import time
 
@@ -96,8 +98,8 @@ class TimedProbe(TableProbe):
     attempt = _timed(TableProbe.attempt)
 
 
-def learner_ms(name, n, feats, x, y, partial, objects, rng, warmup=10) -> float:
-    learner = make_learner(name, feats)
+def learner_ms(name, n, feats, x, y, partial, objects, rng, warmup=10, **params) -> float:
+    learner = make_learner(name, feats, **params)
     mask = rng.random(x.shape) < 0.5 if partial else None
     for i in range(n):
         learner.library.add(Example(to_values(x[i], feats, None if mask is None else mask[i]), LABELS[y[i]]))
@@ -126,12 +128,17 @@ def main(argv=None) -> int:
     except ImportError:
         DecisionTreeClassifier = None
         print("scikit-learn not installed: no comparison (pip install -e '.[bench]')", file=sys.stderr)
-    print(f"{'examples':>9} {'cs-id3 ms/obj':>14} {'cs-ibl ms/obj':>14} {'id3 ms/obj':>11} "
+    print(f"{'examples':>9} {'cs-id3 ms/obj':>14} {'by distance':>12} {'cs-ibl ms/obj':>14} "
+          f"{'id3 ms/obj':>11} "
           f"{'id3 build s':>12} {'nodes':>7} {'sklearn s':>10} {'ratio':>7}")
     for n in args.sizes:
         rng = np.random.default_rng([args.seed, n])
         x, y = make_data(n, feats, rng)
+        same = copy.deepcopy(rng)  # the same library and objects for both CS-ID3 modes
         cs_id3 = learner_ms("cs-id3", n, feats, x, y, True, args.objects, rng, args.warmup)
+        # The robot's CS-ID3 identifies by distance over every known value.
+        cs_id3_d = learner_ms("cs-id3", n, feats, x, y, True, args.objects, same, args.warmup,
+                              identify="distance", fallback="nearest")
         cs_ibl = learner_ms("cs-ibl", n, feats, x, y, True, args.objects, rng, args.warmup)
         id3 = learner_ms("id3", n, feats, x, y, False, args.objects, rng, args.warmup)
         lib = make_learner("id3", feats).library
@@ -146,7 +153,7 @@ def main(argv=None) -> int:
             DecisionTreeClassifier(criterion="entropy", random_state=0).fit(x, y)
             sk_s = time.perf_counter() - t
             sk, ratio = f"{sk_s:.4f}", f"{build / sk_s:.1f}"
-        print(f"{n:>9} {cs_id3:>14.2f} {cs_ibl:>14.2f} {id3:>11.2f} {build:>12.4f} "
+        print(f"{n:>9} {cs_id3:>14.2f} {cs_id3_d:>12.2f} {cs_ibl:>14.2f} {id3:>11.2f} {build:>12.4f} "
               f"{count_nodes(tree):>7} {sk:>10} {ratio:>7}", flush=True)
     return 0
 

@@ -101,23 +101,36 @@ class CSID3(Learner):
         the least distance from every value known of the new object -- the ones consistent
         with all of them (distance 0) when there are any, else the best matched (Table 6,
         step 3f: nearest-neighbour match)."""
-        lib = self.library
-        idx = lib.indices_without(state.excluded)
+        lib, notes = self.library, state.notes
         values = {k: v for k, v in state.values.items() if k in lib.index}
         known = np.array(sorted(lib.index[k] for k in values), dtype=np.int64)
-        best = 0.0
-        if values and idx.size:
-            _, diff = lib.differences(values, idx)
-            dist = (diff**2).sum(axis=1)
-            best = float(dist.min())
-            idx = idx[dist <= best + 1e-12]
+        codes = np.array([lib.code_of(int(j), values[self.features[j].name]) for j in known],
+                         dtype=np.int64)
+        # Distance 0 is having every known value: the examples (every class) of the node of
+        # a path over the known (feature, value code) pairs, in any order. Kept from step
+        # to step (it only shrinks as values become known); the pair set keys the count
+        # cache (failed classes masked when read) and the test memory.
+        consistent, done = notes.get("consistent"), notes.get("consistent_cols", ())
+        if consistent is None:
+            consistent = np.arange(len(lib))
+        for j, code in zip(known.tolist(), codes.tolist()):
+            if j not in done:
+                consistent = consistent[lib.codes[consistent, j] == code]
+        notes.update(consistent=consistent, consistent_cols=tuple(known.tolist()))
+        idx = lib.indices_without(state.excluded, consistent)
+        idx_all, nearest = consistent, False
+        if not idx.size:  # none consistent: the best matched
+            idx = lib.indices_without(state.excluded)
+            if idx.size and values:
+                _, diff = lib.differences(values, idx)
+                dist = (diff**2).sum(axis=1)
+                idx = idx[dist <= dist.min() + 1e-12]
+            idx_all, nearest = None, True
         cand = np.setdiff1d(np.arange(len(self.features)), known)
-        # The memory key is the known (feature, value code) pairs: the same set of known
-        # values is the same node, whatever order they came in.
-        key = tuple((int(j), lib.code_of(int(j), values[self.features[j].name])) for j in known)
-        state.notes.update(idx=idx, idx_all=idx, cand=cand, leaf=False, step=None,
-                           path=key, nearest=best > 0, distance=True)
-        return state.notes
+        key = tuple(zip(known.tolist(), codes.tolist()))
+        notes.update(idx=idx, idx_all=idx_all, cand=cand, leaf=False, step=None,
+                     path=key, nearest=nearest, distance=True)
+        return notes
 
     def _to_root(self, state: ObjectState) -> None:
         """Start the path at the root, over the examples of the classes not excluded."""
@@ -150,7 +163,7 @@ class CSID3(Learner):
         if self.counts.library is not lib:  # the library object was replaced
             self.counts = CountCache(lib)
         g = None
-        if node["idx"].size > self.CACHE_MIN and cand.size and not node.get("distance"):
+        if node["idx"].size > self.CACHE_MIN and cand.size and node["idx_all"] is not None:
             table = self.counts.get(node["path"], node["idx_all"])
             g = gains_from_counts(table, cand, keep)
         step = node_step(lib, node["idx"], cand, self.measure, costs,
