@@ -103,6 +103,9 @@ def _write(tmp_path, text):
     ("start_distances = [3]", ["start_distances[0]", "inside", "closed-box-11x9x12"]),
     ("orders = -2", ["orders", ">= 1"]),
     ('grasp_costs = "free"', ["grasp_costs", "ignore", "table5"]),
+    ("test_passes = 2", ["test_passes", "needs test objects"]),
+    ("test_passes = 0", ["test_passes", ">= 1"]),
+    ('params = { cs-id3 = { identify = "tree" } }', ["params.cs-id3", "'path' or 'distance'"]),
 ])
 def test_invalid_scenarios_are_rejected_with_exit_status_2(tmp_path, capsys, change, words):
     lines = [ln for ln in SMALL.strip().splitlines()
@@ -198,3 +201,21 @@ def test_an_unstable_grasp_simulation_stops_with_a_clear_error(monkeypatch):
                            noise=False, grasp_costs="table5")
     with pytest.raises(SimulationError, match="soda-can-upright.*unstable.*BADQACC"):
         env.grasp("soda-can-upright", "Front-Wrap", 0)
+
+
+def test_test_passes_present_the_test_objects_again_to_a_learner_that_kept_learning(tmp_path):
+    text = (SMALL.replace('learners = ["cs-id3", "id3"]', 'learners = ["cs-id3"]')
+            + 'test = ["soda-bottle-upright", "closed-box-10x10x10", "magazine-box-upright-up"]\n'
+            + "test_passes = 2\n")
+    path = tmp_path / "passes.toml"
+    path.write_text(text)
+    scenario = load_scenario(str(path))
+    test = run_robot(scenario, ["cs-id3"], scenario.seed, progress=False)["learners"]["cs-id3"]["test"]
+    first, (again,) = test, test["repeats"]
+    assert again["pass"] == 2 and len(again["objects"]) == len(first["objects"]) == 3
+    for block in (first, again):
+        assert block["first_attempt_success"] == sum(o["first_attempt_success"] for o in block["objects"])
+    # What pass 1's failures and recoveries taught it: far fewer attempts the second time
+    # (noise off, so the objects read the same).
+    attempts = [sum(len(o["attempts"]) for o in b["objects"]) for b in (first, again)]
+    assert attempts[1] < attempts[0]

@@ -64,6 +64,11 @@ def format_robot(doc: dict, scenario: RobotScenario) -> str:
             for o in t["objects"][: t["count"]]:
                 mark = "ok" if o["first_attempt_success"] else ("recovered" if o["success"] else "FAILED")
                 lines.append(f"    {o['object']:<30} {mark:<10} {' -> '.join(o['attempts'])}")
+            for r in t.get("repeats", []):
+                lines.append(f"Test objects again, pass {r['pass']} ({n}): first attempt "
+                             f"{_fmt(r['first_attempt_success'], 1)}/{t['count']}, overall "
+                             f"{_fmt(r['overall_success'], 1)}/{t['count']}, "
+                             f"{_fmt(r['avg_cost'])} s per object (the learner kept learning)")
         for which, tr in b.get("trees", {}).items():
             what = ("the descriptions it saved" if which == "library"
                     else "complete descriptions of the training objects")

@@ -10,6 +10,10 @@ Keys (besides the shared ones of :mod:`hero_sim.experiments.scenario`: ``kind``,
     ``test`` or ``all``.
 ``test``
     Optional test phase: objects presented once each after convergence (same forms).
+``test_passes``
+    How many times the test objects are presented, one after another (default 1). The
+    learner goes on learning, so a later pass shows what the failures taught it (section
+    3.1: "Indeed, it succeeded in the next run").
 ``[[objects]]``
     User-defined objects (see ``hero_sim.world.catalog.object_from_table``).
 ``orders``
@@ -62,6 +66,7 @@ class RobotScenario(Common):
     grasp_costs: str = "table5"
     placement_yaw: float = 0.0
     compare_trees: bool = False
+    test_passes: int = 1
 
     @property
     def start_poses(self) -> tuple[tuple[float, float], ...]:
@@ -140,12 +145,16 @@ def parse_robot(t: Table, name: str) -> RobotScenario:
     grasp_costs = t.choice("grasp_costs", GRASP_COST_POLICIES, "table5")
     yaw = t.get("placement_yaw", (int, float), 0.0, "a number of degrees")
     compare = t.get("compare_trees", bool, False)
+    passes = t.integer("test_passes", 1, minimum=1)
+    if passes > 1 and not test:
+        raise t.error("test_passes", "needs test objects: add a 'test' list (or set name)")
     t.finish()
 
     scenario = RobotScenario(
         **common, training=training, test=test, user_objects=tuple(user), orders=orders,
         start_distances=distances, start_orientations=orientations, noise=noise,
         grasp_costs=grasp_costs, placement_yaw=float(yaw), compare_trees=compare,
+        test_passes=passes,
     )
     # A start must lie outside every object (the robot's sonar starts there).
     reaches = {slug: _footprint_radius_in(obj) for slug, obj in scenario.objects().items()}

@@ -289,37 +289,50 @@ def _announce_object(obs, env: RobotEnvironment, learner, p: RobotProbe, i: int)
 
 def _test_phase(spec: RunSpec, env: RobotEnvironment, learner, obs=None,
                 first_index: int = 0, errors: int = 0) -> dict:
-    """Each test object once, after training; failures are recovered (Table 6, step 4).
+    """Each test object once per pass, after training; failures are recovered (Table 6,
+    step 4) and the learner goes on learning.
 
-    A recording shows the test objects after the training ones on the ``object`` timeline.
+    The first pass's figures are the block's; later passes (``test_passes``) go under
+    ``repeats``. A recording shows the test objects after the training ones on the
+    ``object`` timeline.
     """
     from .results import _jsonable
 
-    objects, first, overall, costs = [], 0, 0, []
-    for j, slug in enumerate(spec.scenario.test):
-        rng = np.random.default_rng([spec.seed, 3, spec.order_index, spec.start_index, j])
-        p = RobotProbe(env, slug, spec.start, rng)
-        if obs is not None:
-            _announce_object(obs, env, learner, p, first_index + j)
-        rec = run_object(learner, p, index=j + 1)
-        if obs is not None:
-            errors += rec.error
-            obs(ev.ObjectFinished(index=first_index + j, slug=slug, sim_time=env.clock,
-                                  correct=not rec.error, cost=rec.cost,
-                                  cumulative_errors=errors, library_size=rec.library_size))
-        ok_first = not rec.error
-        ok_any = rec.correct is not None
-        first += ok_first
-        overall += ok_any
-        costs.append(rec.cost)
-        objects.append({"object": slug, "predicted": rec.predicted, "correct": rec.correct,
-                        "first_attempt_success": ok_first, "success": ok_any,
-                        "attempts": [a.label for a in rec.attempts], "cost": rec.cost,
-                        "procedures": p.procedures,
-                        "values": {k: _jsonable(v) for k, v in rec.values.items()}})
-    n = len(spec.scenario.test)
-    return {"objects": objects, "first_attempt_success": first, "overall_success": overall,
-            "count": n, "avg_cost": float(np.mean(costs)) if costs else None}
+    slugs = spec.scenario.test
+    passes = []
+    for n_pass in range(spec.scenario.test_passes):
+        objects, first, overall, costs = [], 0, 0, []
+        for j, slug in enumerate(slugs):
+            # The first pass keeps the seeds it always had; later ones add the pass.
+            rng = np.random.default_rng([spec.seed, 3, spec.order_index, spec.start_index, j]
+                                        + ([n_pass] if n_pass else []))
+            p = RobotProbe(env, slug, spec.start, rng)
+            index = first_index + n_pass * len(slugs) + j
+            if obs is not None:
+                _announce_object(obs, env, learner, p, index)
+            rec = run_object(learner, p, index=j + 1)
+            if obs is not None:
+                errors += rec.error
+                obs(ev.ObjectFinished(index=index, slug=slug, sim_time=env.clock,
+                                      correct=not rec.error, cost=rec.cost,
+                                      cumulative_errors=errors, library_size=rec.library_size))
+            ok_first = not rec.error
+            ok_any = rec.correct is not None
+            first += ok_first
+            overall += ok_any
+            costs.append(rec.cost)
+            objects.append({"object": slug, "predicted": rec.predicted, "correct": rec.correct,
+                            "first_attempt_success": ok_first, "success": ok_any,
+                            "attempts": [a.label for a in rec.attempts], "cost": rec.cost,
+                            "procedures": p.procedures,
+                            "values": {k: _jsonable(v) for k, v in rec.values.items()}})
+        passes.append({"objects": objects, "first_attempt_success": first,
+                       "overall_success": overall, "count": len(slugs),
+                       "avg_cost": float(np.mean(costs)) if costs else None})
+    out = passes[0]
+    if len(passes) > 1:
+        out["repeats"] = [{"pass": n + 2, **later} for n, later in enumerate(passes[1:])]
+    return out
 
 
 # ------------------------------------------------------------------ the whole scenario
@@ -341,6 +354,13 @@ def _block(results: Sequence[dict]) -> dict:
             "count": tests[0]["count"],
             "avg_cost": _mean([t["avg_cost"] for t in tests]),
         }
+        if tests[0].get("repeats"):
+            block["test"]["repeats"] = [
+                {"pass": k + 2,
+                 **{m: _mean([t["repeats"][k][m] for t in tests])
+                    for m in ("first_attempt_success", "overall_success", "avg_cost")},
+                 "objects": [o for t in tests for o in t["repeats"][k]["objects"]]}
+                for k in range(len(tests[0]["repeats"]))]
     trees = [r["trees"] for r in results if "trees" in r]
     if trees:
         block["trees"] = {which: {k: _mean([t[which][k] for t in trees])
