@@ -215,6 +215,7 @@ def test_test_passes_present_the_test_objects_again_to_a_learner_that_kept_learn
     assert again["pass"] == 2 and len(again["objects"]) == len(first["objects"]) == 3
     for block in (first, again):
         assert block["first_attempt_success"] == sum(o["first_attempt_success"] for o in block["objects"])
+        assert block["per_run"] == [block["first_attempt_success"]]  # one run
     # What pass 1's failures and recoveries taught it: far fewer attempts the second time
     # (noise off, so the objects read the same).
     attempts = [sum(len(o["attempts"]) for o in b["objects"]) for b in (first, again)]

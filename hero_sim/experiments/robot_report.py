@@ -13,6 +13,12 @@ PAPER_TABLE8 = {
 }
 
 
+def _per_run(test: dict) -> str:
+    """' (per run: 11, 8, 7)' when there are several runs: a mean hides the spread."""
+    runs = test.get("per_run") or []
+    return f" (per run: {', '.join(str(r) for r in runs)})" if len(runs) > 1 else ""
+
+
 def _fmt(v, digits=0) -> str:
     if v is None:
         return "-"
@@ -59,14 +65,15 @@ def format_robot(doc: dict, scenario: RobotScenario) -> str:
             t = b["test"]
             lines.append("")
             lines.append(f"Test phase ({n}): first attempt {_fmt(t['first_attempt_success'], 1)}/"
-                         f"{t['count']}, overall {_fmt(t['overall_success'], 1)}/{t['count']}, "
-                         f"{_fmt(t['avg_cost'])} s per object (paper: 9/11 first attempt)")
+                         f"{t['count']}{_per_run(t)}, overall {_fmt(t['overall_success'], 1)}/"
+                         f"{t['count']}, {_fmt(t['avg_cost'])} s per object "
+                         f"(paper: 9/11 first attempt)")
             for o in t["objects"][: t["count"]]:
                 mark = "ok" if o["first_attempt_success"] else ("recovered" if o["success"] else "FAILED")
                 lines.append(f"    {o['object']:<30} {mark:<10} {' -> '.join(o['attempts'])}")
             for r in t.get("repeats", []):
                 lines.append(f"Test objects again, pass {r['pass']} ({n}): first attempt "
-                             f"{_fmt(r['first_attempt_success'], 1)}/{t['count']}, overall "
+                             f"{_fmt(r['first_attempt_success'], 1)}/{t['count']}{_per_run(r)}, overall "
                              f"{_fmt(r['overall_success'], 1)}/{t['count']}, "
                              f"{_fmt(r['avg_cost'])} s per object (the learner kept learning)")
         for which, tr in b.get("trees", {}).items():

@@ -350,6 +350,7 @@ def _block(results: Sequence[dict]) -> dict:
         block["test"] = {
             "objects": [o for t in tests for o in t["objects"]],
             "first_attempt_success": _mean([t["first_attempt_success"] for t in tests]),
+            "per_run": [t["first_attempt_success"] for t in tests],
             "overall_success": _mean([t["overall_success"] for t in tests]),
             "count": tests[0]["count"],
             "avg_cost": _mean([t["avg_cost"] for t in tests]),
@@ -359,6 +360,7 @@ def _block(results: Sequence[dict]) -> dict:
                 {"pass": k + 2,
                  **{m: _mean([t["repeats"][k][m] for t in tests])
                     for m in ("first_attempt_success", "overall_success", "avg_cost")},
+                 "per_run": [t["repeats"][k]["first_attempt_success"] for t in tests],
                  "objects": [o for t in tests for o in t["repeats"][k]["objects"]]}
                 for k in range(len(tests[0]["repeats"]))]
     trees = [r["trees"] for r in results if "trees" in r]
