@@ -22,7 +22,9 @@ The lazy CS-ID3 path and the full tree built here use the same functions, so the
 learner would build from its library classifies exactly as the learner does when costs
 do not depend on state -- up to a value that matches nothing with ``fallback="nearest"``:
 there the lazy path re-selects from the root (:mod:`cslearn.learners.cs_id3`), which a
-static tree cannot, and the full tree takes the nearest branch where it stands.
+static tree cannot, and the full tree takes the nearest branch where it stands. CS-ID3
+with ``identify="distance"`` (the robot's) does not follow a path at all: it also reads
+the values revealed with the tested ones, so its full tree only approximates it.
 """
 
 from __future__ import annotations

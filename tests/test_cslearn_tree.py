@@ -164,6 +164,20 @@ def test_cs_id3_identifying_by_distance_uses_every_known_value():
         make_learner("cs-id3", feats, identify="tree")
 
 
+def test_cs_id3_by_distance_does_not_ask_again_for_a_value_the_probe_lacks():
+    from cslearn.framework import run_object
+    from cslearn.learners import make_learner
+
+    feats = [Feature("a", Kind.NUMERIC, 1.0, error=0.5, high=10),
+             Feature("b", Kind.NUMERIC, 5.0, error=0.5, high=10)]
+    for mode in ("path", "distance"):
+        learner = make_learner("cs-id3", feats, identify=mode, fallback="nearest")
+        for v, c in [({"a": 1, "b": 1}, "X"), ({"a": 5, "b": 5}, "Y")]:
+            learner.library.add(Example(v, c))
+        rec = run_object(learner, TableProbe(feats, {"b": 1}, "X", ["X", "Y"]))  # no 'a'
+        assert rec.predicted == "X" and [m.feature for m in rec.measurements] == ["a", "b"], mode
+
+
 def test_cs_id3_counts_follow_examples_added_behind_its_back():
     from cslearn.framework import run_object
     from cslearn.learners import make_learner

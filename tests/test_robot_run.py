@@ -220,3 +220,17 @@ def test_test_passes_present_the_test_objects_again_to_a_learner_that_kept_learn
     # (noise off, so the objects read the same).
     attempts = [sum(len(o["attempts"]) for o in b["objects"]) for b in (first, again)]
     assert attempts[1] < attempts[0]
+
+
+def test_a_sweep_file_resumes_only_under_the_settings_that_wrote_it(tmp_path):
+    import dataclasses
+
+    from hero_sim.experiments.runner import settings_digest
+
+    path = tmp_path / "s.toml"
+    path.write_text(SMALL)
+    a, b = load_scenario(str(path)), load_scenario(str(path))
+    assert settings_digest(a) == settings_digest(b)
+    assert settings_digest(dataclasses.replace(a, description="other words")) == settings_digest(a)
+    for change in ({"window": 7}, {"noise": True}, {"test_passes": 2}, {"orders": 2}):
+        assert settings_digest(dataclasses.replace(a, **change)) != settings_digest(a), change

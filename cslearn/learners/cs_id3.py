@@ -28,8 +28,9 @@ distance from *every* value known of the object, so the values a procedure revea
 the selected feature (a D-Scan's Depth and Top-Hole? with its Height) count as well.
 When some examples are consistent with all of them that least distance is 0 and they
 are the ones identified; when none is, the best matched are (step 3f's nearest-neighbour
-match), and selection goes on among the features not yet known. ``"path"`` (default)
-keeps the tree path, with which section 2.1.1 comes out as printed.
+match), and selection goes on among the features not yet known. ``fallback`` plays no
+part there. ``"path"`` (default) keeps the tree path, with which section 2.1.1 comes out
+as printed.
 """
 
 from __future__ import annotations
@@ -126,7 +127,9 @@ class CSID3(Learner):
                 dist = (diff**2).sum(axis=1)
                 idx = idx[dist <= dist.min() + 1e-12]
             idx_all, nearest = None, True
-        cand = np.setdiff1d(np.arange(len(self.features)), known)
+        # Features asked for but not given (a probe may not know one) are not asked again.
+        asked = [lib.index[k] for k in state.tried if k in lib.index]
+        cand = np.setdiff1d(np.arange(len(self.features)), np.union1d(known, asked))
         key = tuple(zip(known.tolist(), codes.tolist()))
         notes.update(idx=idx, idx_all=idx_all, cand=cand, leaf=False, step=None,
                      path=key, nearest=nearest, distance=True)

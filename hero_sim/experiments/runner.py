@@ -3,8 +3,8 @@
 A scenario expands into independent runs, one per learner x object order x start pose
 (:func:`plan_runs`). A run (:func:`execute_run`, a top-level function so process pools
 and Ray can ship it) presents the training objects in its order, repeated, until the
-learner converges (the rule of :mod:`cslearn.runs`), then the test objects once each,
-and returns a JSON-ready dict. :func:`run_robot` runs them all and builds the result
+learner converges (the rule of :mod:`cslearn.runs`), then the test objects once each
+(per pass, ``test_passes``), and returns a JSON-ready dict. :func:`run_robot` runs them all and builds the result
 document of :mod:`hero_sim.experiments.results` with ``"kind": "robot"``.
 
 Before the runs, the physics every run will need is simulated once per object
@@ -22,6 +22,7 @@ meets the same objects in the same order with the same noise draws.
 from __future__ import annotations
 
 import dataclasses
+import json
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -37,7 +38,9 @@ from .probe import ObjectKnowledge, RobotEnvironment, RobotProbe
 from .robot_scenario import RobotScenario
 
 #: Learner parameters the robot task uses unless the scenario's [params] says otherwise:
-#: CS-ID3 follows the nearest branch when no branch matches (Table 6, step 3f).
+#: CS-ID3 identifies by the framework's distance over every known value, the best matched
+#: when none is consistent (Table 6, steps 3d and 3f); ``fallback`` matters only with
+#: ``identify = "path"``, which then follows the nearest branch.
 ROBOT_DEFAULT_PARAMS: dict[str, dict] = {"cs-id3": {"fallback": "nearest", "identify": "distance"}}
 
 
@@ -409,7 +412,7 @@ def run_robot(scenario: RobotScenario, learners: Sequence[str], seed: int, *,
         specs = [dataclasses.replace(s, record_path=None if p is None else str(p))
                  for s, p in zip(specs, paths)]
     identity = {"scenario": scenario.name, "seed": seed, "learners": list(learners),
-                "noise": scenario.noise}
+                "noise": scenario.noise, "settings": settings_digest(scenario)}
     outs = run_sweep(specs, execute_run, executor, jsonl_path, resume=resume,
                      progress=progress, sweep=identity)
     blocks = {name: _block([o for o in outs if o["learner"] == name]) for name in learners}
@@ -432,6 +435,17 @@ def run_robot(scenario: RobotScenario, learners: Sequence[str], seed: int, *,
         extra["recordings"] = recordings
     extra["wall_seconds"] = {"prepare": t_prepare, "total": time.perf_counter() - t0}
     return res.document(scenario.name, "robot", seed, blocks, **extra)
+
+
+def settings_digest(scenario: RobotScenario) -> str:
+    """A short digest of every scenario setting that shapes the runs (not its name, file or
+    description): a sweep file resumes only under the settings that wrote it."""
+    import hashlib
+
+    fields = {f.name: getattr(scenario, f.name) for f in dataclasses.fields(scenario)
+              if f.name not in ("name", "source", "description")}
+    text = json.dumps(fields, sort_keys=True, default=repr)
+    return hashlib.sha256(text.encode()).hexdigest()[:12]
 
 
 def _library_path(path: str | None, learner: str, learners: Sequence[str]) -> str | None:

@@ -25,7 +25,7 @@ from typing import Any
 
 from cslearn.domains.synthetic import COST_CONDITIONS, ConceptSyntaxError, parse_concept
 from cslearn.domains.table import TableObject
-from cslearn.errors import ScenarioError
+from cslearn.errors import CSHeroError, ScenarioError
 from cslearn.features import Feature, Kind
 from cslearn.learners import LEARNERS
 from hero_sim.paths import SCENARIOS_DIR
@@ -140,10 +140,10 @@ def read_common(t: Table, name: str, kind: str, window: int, max_objects: int) -
                     raise lt.error(key, f"unknown parameter of {ln}; valid: "
                                    f"{', '.join(allowed) or '(none)'}")
                 lt.get(key, (int, float, str))
-            try:  # the learner checks its own values; no features are needed for that
-                LEARNERS[ln]([], **lt.data)
-            except (TypeError, ValueError) as e:
-                raise pt.error(ln, str(e)) from None
+                try:  # the learner checks its own values; no features are needed for that
+                    LEARNERS[ln]([], **{key: lt.data[key]})
+                except (TypeError, ValueError, CSHeroError) as e:
+                    raise lt.error(key, str(e)) from None
             params[ln] = dict(lt.data)
         pt.finish()
     return dict(
