@@ -132,7 +132,7 @@ class CSID3(Learner):
         cand = np.setdiff1d(np.arange(len(self.features)), np.union1d(known, asked))
         key = tuple(zip(known.tolist(), codes.tolist()))
         notes.update(idx=idx, idx_all=idx_all, cand=cand, leaf=False, step=None,
-                     path=key, nearest=nearest, distance=True)
+                     path=key, nearest=nearest)
         return notes
 
     def _to_root(self, state: ObjectState) -> None:
@@ -184,7 +184,7 @@ class CSID3(Learner):
 
     def measured(self, state: ObjectState, feature: str) -> None:
         node = state.notes
-        if node.get("distance"):
+        if self.identify_mode == "distance":
             return  # identification starts again from every known value
         col = self.library.index[feature]
         value = state.values.get(feature)

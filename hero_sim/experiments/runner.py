@@ -3,9 +3,10 @@
 A scenario expands into independent runs, one per learner x object order x start pose
 (:func:`plan_runs`). A run (:func:`execute_run`, a top-level function so process pools
 and Ray can ship it) presents the training objects in its order, repeated, until the
-learner converges (the rule of :mod:`cslearn.runs`), then the test objects once each
-(per pass, ``test_passes``), and returns a JSON-ready dict. :func:`run_robot` runs them all and builds the result
-document of :mod:`hero_sim.experiments.results` with ``"kind": "robot"``.
+learner converges (the rule of :mod:`cslearn.runs`), then the test objects once each per
+pass (``test_passes``), and returns a JSON-ready dict. :func:`run_robot` runs them all
+and builds the result document of :mod:`hero_sim.experiments.results` with
+``"kind": "robot"``.
 
 Before the runs, the physics every run will need is simulated once per object
 (:func:`prepare_knowledge`): what vision sees, every grasp from every approach (the
@@ -350,21 +351,19 @@ def _block(results: Sequence[dict]) -> dict:
         block["learned"] = traced[0]["learned"]
     tests = [r["test"] for r in results if "test" in r]
     if tests:
-        block["test"] = {
-            "objects": [o for t in tests for o in t["objects"]],
-            "first_attempt_success": _mean([t["first_attempt_success"] for t in tests]),
-            "per_run": [t["first_attempt_success"] for t in tests],
-            "overall_success": _mean([t["overall_success"] for t in tests]),
-            "count": tests[0]["count"],
-            "avg_cost": _mean([t["avg_cost"] for t in tests]),
-        }
+        def over_runs(passes: Sequence[dict]) -> dict:
+            """One test pass over the runs: means, each run's first-attempt count, objects."""
+            return {"objects": [o for t in passes for o in t["objects"]],
+                    "first_attempt_success": _mean([t["first_attempt_success"] for t in passes]),
+                    "per_run": [t["first_attempt_success"] for t in passes],
+                    "overall_success": _mean([t["overall_success"] for t in passes]),
+                    "count": passes[0]["count"],
+                    "avg_cost": _mean([t["avg_cost"] for t in passes])}
+
+        block["test"] = over_runs(tests)
         if tests[0].get("repeats"):
             block["test"]["repeats"] = [
-                {"pass": k + 2,
-                 **{m: _mean([t["repeats"][k][m] for t in tests])
-                    for m in ("first_attempt_success", "overall_success", "avg_cost")},
-                 "per_run": [t["repeats"][k]["first_attempt_success"] for t in tests],
-                 "objects": [o for t in tests for o in t["repeats"][k]["objects"]]}
+                {"pass": k + 2, **over_runs([t["repeats"][k] for t in tests])}
                 for k in range(len(tests[0]["repeats"]))]
     trees = [r["trees"] for r in results if "trees" in r]
     if trees:
