@@ -14,10 +14,13 @@ from __future__ import annotations
 import argparse
 import math
 
+import numpy as np
+
 from cslearn.errors import UnknownNameError
 from hero_sim.errors import ScenarioError
 from hero_sim.results import write_json
-from hero_sim.scenarios.base import read_toml
+from hero_sim.scenarios.base import Table, read_toml
+from hero_sim.scenarios.robot import placement_yaw
 from hero_sim.senses.procedures import POSITIONS, position_label
 from hero_sim.senses.survey import sense
 from hero_sim.world.catalog import objects_of
@@ -52,7 +55,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=None,
         metavar="DEG",
         help="turn the object by DEG degrees about the vertical before sensing "
-        "(default: the scenario's placement_yaw, else 0)",
+        "(default: the scenario's placement_yaw -- its first yaw for a list, a yaw drawn "
+        'from --seed for "random" -- else 0)',
     )
     parser.add_argument(
         "--scenario", metavar="PATH", help="scenario file whose [[objects]] define OBJECT"
@@ -91,17 +95,23 @@ def parse_positions(texts: list[str] | None) -> list[tuple[int, int]]:
     return out
 
 
-def _scenario_settings(path: str | None) -> tuple[bool, tuple, float]:
-    """A scenario file's ``noise`` flag (default on), user objects and ``placement_yaw``."""
+def _scenario_settings(path: str | None, seed: int) -> tuple[bool, tuple, float]:
+    """A scenario file's ``noise`` flag (default on), user objects and the yaw to sense at.
+
+    ``placement_yaw`` is read as ``cshero run`` reads it; a list senses at its first yaw
+    (the nominal placement), ``"random"`` at a yaw drawn uniformly from ``--seed``.
+    """
     if path is None:
         return True, (), 0.0
     data = read_toml(path)
     noise = data.get("noise", True)
     if not isinstance(noise, bool):
         raise ScenarioError(path, "noise", "must be true or false")
-    yaw = data.get("placement_yaw", 0.0)
-    if isinstance(yaw, bool) or not isinstance(yaw, (int, float)) or not math.isfinite(yaw):
-        raise ScenarioError(path, "placement_yaw", "must be a number of degrees")
+    yaw = placement_yaw(Table(data, path))
+    if yaw == "random":
+        yaw = float(np.random.default_rng([seed, 8]).uniform(0.0, 360.0))
+    elif isinstance(yaw, tuple):
+        yaw = yaw[0]
     return noise, objects_of(data, path), float(yaw)
 
 
@@ -112,14 +122,14 @@ def main(args: argparse.Namespace) -> int:
     if args.yaw is not None and not math.isfinite(args.yaw):
         raise UnknownNameError("yaw", str(args.yaw), ["a finite number of degrees"], where="--yaw")
     positions = parse_positions(args.position)
-    noise, user_objects, placement_yaw = _scenario_settings(args.scenario)
+    noise, user_objects, scenario_yaw = _scenario_settings(args.scenario, args.seed)
     doc = sense(
         args.object,
         positions,
         noise=noise and not args.no_noise,
         seed=args.seed,
         user_objects=user_objects,
-        yaw_deg=placement_yaw if args.yaw is None else args.yaw,
+        yaw_deg=scenario_yaw if args.yaw is None else args.yaw,
     )
     out = human_stream(args.json)
     v = doc["vision"]

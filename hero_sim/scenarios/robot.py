@@ -233,7 +233,7 @@ def _finite(t: Table, key: str, v, low: float, high: float) -> float:
     return float(v)
 
 
-def _placement_yaw(t: Table) -> float | str | tuple[float, ...]:
+def placement_yaw(t: Table) -> float | str | tuple[float, ...]:
     """``placement_yaw``: a number of degrees, a list of them, or "random"."""
     key = "placement_yaw"
     what = 'a number of degrees, a list of numbers, or "random"'
@@ -273,7 +273,7 @@ def parse(t: Table, name: str) -> RobotScenario:
     orientations = _numbers(t, "start_orientations", [0.0], -360.0, 360.0)
     noise = t.get("noise", bool, True)
     grasp_costs = t.choice("grasp_costs", GRASP_COST_POLICIES, "table5")
-    yaw = _placement_yaw(t)
+    yaw = placement_yaw(t)
     offset = None
     if t.has("placement_offset_in"):
         offset = _finite(

@@ -110,6 +110,23 @@ def test_scenario_placement_yaw_is_the_default_yaw(tmp_path, capsys):
     assert json.loads(path.read_text())["yaw"] == 10.0
 
 
+def test_scenario_random_or_listed_yaw_is_drawn_from_the_seed(tmp_path, capsys):
+    """A scenario that `cshero run` accepts is accepted here: "random" draws the yaw
+    from --seed (the same seed, the same yaw), a list senses at its first yaw."""
+    scenario = tmp_path / "random.toml"
+    scenario.write_text('kind = "robot"\nnoise = false\nplacement_yaw = "random"\n')
+    path = tmp_path / "can.json"
+    argv = ["soda-can-upright", "--scenario", str(scenario), "--position", "24,0"]
+    yaws = []
+    for seed in ("0", "0", "1"):
+        assert run(capsys, *argv, "--seed", seed, "--json", str(path))[0] == 0
+        yaws.append(json.loads(path.read_text())["yaw"])
+    assert yaws[0] == yaws[1] != yaws[2] and all(0.0 <= y < 360.0 for y in yaws)
+    scenario.write_text('kind = "robot"\nnoise = false\nplacement_yaw = [120, 30]\n')
+    assert run(capsys, *argv, "--json", str(path))[0] == 0
+    assert json.loads(path.read_text())["yaw"] == 120.0
+
+
 def test_bad_yaw_exits_2(tmp_path, capsys):
     rc, _, err = run(capsys, "soda-can-upright", "--yaw", "nan")
     assert rc == 2 and "--yaw" in err
