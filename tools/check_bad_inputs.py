@@ -867,7 +867,7 @@ def work_replaced():
     import hero_sim.scenarios.simple as simple
     import hero_sim.scenarios.synthetic as synthetic
     import hero_sim.senses.survey as survey
-    import hero_sim.sweep.core as sweep
+    import hero_sim.sweep.executors as sweep
 
     def reached(*args, **kwargs):
         raise Reached()

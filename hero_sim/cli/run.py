@@ -27,7 +27,7 @@ from hero_sim.sweep import (
     SweepOptions,
     jsonl_path_for,
 )
-from hero_sim.sweep.core import default_recording_path
+from hero_sim.sweep.specs import default_recording_path
 
 from .outputs import STDOUT, check_writable, human_stream, lock_outputs
 

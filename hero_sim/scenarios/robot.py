@@ -437,7 +437,7 @@ def run_robot(
     """Run every run of a robot scenario and return the result document.
 
     Args:
-        executor: a :mod:`hero_sim.sweep.core` executor (default: serial).
+        executor: a :mod:`hero_sim.sweep.executors` executor (default: serial).
         jsonl_path: stream of finished runs (resume reads it).
         record_paths: run keys -> recording path (or None) per run.
         library_in: every run's learner starts from this library file's examples (checked

@@ -271,7 +271,7 @@ def run_grid_or_domain(
 
     ``on_run(key, result)`` is called with every finished run (for recordings) when the
     runs happen in this process. With an ``executor`` (see
-    :mod:`hero_sim.sweep.core`), the grid's cells are the runs of a sweep:
+    :mod:`hero_sim.sweep.executors`), the grid's cells are the runs of a sweep:
     parallel, streamed to ``jsonl_path`` and resumable; ``on_run`` is then not called.
     """
     concept = parse_concept(scenario.concept)

@@ -17,18 +17,20 @@ from pathlib import Path
 import pytest
 
 from hero_sim.errors import CSHeroError, ScenarioError
-from hero_sim.sweep import core as sw
-from hero_sim.sweep.core import (
+from hero_sim.sweep import (
     ProcessExecutor,
-    Progress,
-    RunSpec,
+    RayExecutor,
     SerialExecutor,
     SweepRunError,
+    jsonl_path_for,
     make_executor,
     read_stream,
     recording_paths,
+    report_objects,
     run_sweep,
 )
+from hero_sim.sweep.progress import Progress
+from hero_sim.sweep.specs import RunSpec, run_key
 
 HERE = Path(__file__).resolve().parent  # this module, importable by spawned workers
 
@@ -61,7 +63,7 @@ def fake_run(spec) -> dict:
     n = int(spec.key.split("-")[1])
     value = (n * 7919 + spec.seed * 104729) % 1000
     for _ in range(spec.n_objects or 0):
-        sw.report_objects(1)
+        report_objects(1)
     # A tuple and a float: the stored result is the JSON round trip, equal everywhere.
     return {"key": spec.key, "value": value, "pair": (n, spec.seed), "ratio": value / 7}
 
@@ -112,7 +114,7 @@ def test_ray_sweep_equals_process_pool(tmp_path, process_results):
     results = run_sweep(
         specs(4),
         fake_run,
-        sw.RayExecutor("local", workers=2),
+        RayExecutor("local", workers=2),
         tmp_path / "ray.jsonl",
         progress=False,
     )
@@ -160,7 +162,7 @@ def test_a_dying_worker_stops_the_sweep_with_a_resume_hint(tmp_path):
 SWEEP_SCRIPT = """
 import sys
 from test_sweep import SlowSpec, fake_run
-from hero_sim.sweep.core import ProcessExecutor, run_sweep
+from hero_sim.sweep import ProcessExecutor, run_sweep
 if __name__ == "__main__":  # spawned workers import this file too
     runs = [SlowSpec(key=f"run-{i}", scenario="unit", seed=0, delay=0.4, calls=sys.argv[2])
             for i in range(8)]
@@ -322,13 +324,13 @@ def test_recording_paths_policy():
         Path("out/x-cs-id3-0.rrd"),
         Path("out/x-cs-id3-1.rrd"),
     ]
-    assert sw.jsonl_path_for("runs/q-0.json") == Path("runs/q-0.jsonl")
+    assert jsonl_path_for("runs/q-0.json") == Path("runs/q-0.jsonl")
 
 
 def test_run_spec_pickles_and_keys_must_be_unique():
     import pickle
 
-    spec = RunSpec(key=sw.run_key("cs-id3", 2), scenario="q", seed=0, options={"a": 1})
+    spec = RunSpec(key=run_key("cs-id3", 2), scenario="q", seed=0, options={"a": 1})
     assert pickle.loads(pickle.dumps(spec)) == spec and spec.key == "cs-id3/2"
     with pytest.raises(ValueError, match="unique"):
         run_sweep(specs(2) + specs(1), fake_run, SerialExecutor(), progress=False)

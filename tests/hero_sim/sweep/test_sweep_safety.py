@@ -119,17 +119,17 @@ def test_watchdog_is_installed_in_pool_workers():
     """The pool's initializer gets this process's pid (what the watchdog compares)."""
     import inspect
 
-    from hero_sim.sweep import core
+    from hero_sim.sweep import executors
 
-    source = textwrap.dedent(inspect.getsource(core.ProcessExecutor.run))
-    assert "os.getpid()" in source and core.WATCHDOG_SECONDS <= 1.0
+    source = textwrap.dedent(inspect.getsource(executors.ProcessExecutor.run))
+    assert "os.getpid()" in source and executors.WATCHDOG_SECONDS <= 1.0
 
 
 def test_a_second_sweep_on_one_stream_is_refused_and_the_file_kept(tmp_path):
     from dataclasses import dataclass
 
     from hero_sim.sweep import SerialExecutor, run_sweep
-    from hero_sim.sweep.core import _Stream
+    from hero_sim.sweep.stream import _Stream
 
     @dataclass(frozen=True)
     class Spec:

@@ -179,7 +179,7 @@ def _stable(doc):
 
 
 def test_same_seed_same_result_serial_and_in_a_process_pool(tmp_path):
-    from hero_sim.sweep.core import ProcessExecutor
+    from hero_sim.sweep import ProcessExecutor
 
     path = tmp_path / "two.toml"
     path.write_text(
@@ -310,7 +310,7 @@ max_objects = 4
 def test_same_seed_same_result_where_the_world_varies(tmp_path):
     """Placements, execution errors and physical failure effects all flow from the seed:
     serial, again, and in a process pool give the same document."""
-    from hero_sim.sweep.core import ProcessExecutor
+    from hero_sim.sweep import ProcessExecutor
 
     path = tmp_path / "varied.toml"
     path.write_text(VARIED)
