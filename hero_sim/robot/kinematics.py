@@ -26,6 +26,9 @@ POSE_MARGIN_M = 0.005
 #: Wrist reaches (m, from the shoulder axis) tried in turn when placing the base for a
 #: sonar pose; the first pose that is reachable and clear of the margin is taken.
 _REACHES = (0.30, 0.36, 0.42, 0.48, 0.54, 0.60, 0.24, 0.18, 0.12)
+#: Bounding boxes within this much (m) of a limit are taken as across it: the batched
+#: box test (:meth:`Clearance.close`) rounds differently from the one-pose test.
+_SLACK_M = 1e-9
 
 ARM_JOINTS = ("shoulder_yaw", "shoulder_pitch", "elbow", "wrist_pitch", "wrist_roll")
 BASE_JOINTS = ("base_x", "base_y", "base_yaw")
@@ -98,6 +101,76 @@ class Clearance:
         self._pb = np.array([self._slot[int(b)] for _, b in pairs], dtype=np.int64)
         aabb = model.geom_aabb[self.geoms]
         self._aabb_c, self._aabb_h = aabb[:, :3].copy(), aabb[:, 3:].copy()
+        # For many poses at once (Robot.sonar_poses): robot geoms against scene geoms,
+        # for the clearance (the pairs above) and for contact (those and the explicit
+        # <pair>s, all that mj_collision may report between the robot and the rest).
+        explicit = []
+        for a, b in zip(model.pair_geom1, model.pair_geom2):
+            a, b = int(a), int(b)
+            if (int(body[a]) in robot) != (int(body[b]) in robot):
+                explicit.append((a, b) if int(body[a]) in robot else (b, a))
+        touch = set(pairs) | set(explicit)
+        self.robot_geoms = np.array(sorted({a for a, _ in touch}), dtype=np.int64)
+        self.scene_geoms = np.array(sorted({b for _, b in touch}), dtype=np.int64)
+        ri = {int(g): i for i, g in enumerate(self.robot_geoms)}
+        si = {int(g): i for i, g in enumerate(self.scene_geoms)}
+        self._masks = {}
+        for name, which in (("clearance", pairs), ("contact", touch)):
+            mask = np.zeros((len(ri), len(si)), dtype=bool)
+            for a, b in which:
+                mask[ri[a], si[b]] = True
+            self._masks[name] = mask
+        full = model.geom_aabb
+        self._robot_c, self._robot_h = full[self.robot_geoms, :3], full[self.robot_geoms, 3:]
+        self._scene_c, self._scene_h = full[self.scene_geoms, :3], full[self.scene_geoms, 3:]
+        self._robot_c_any = bool(np.any(self._robot_c))
+        lo = int(self.robot_geoms.min()) if len(self.robot_geoms) else 0
+        hi = int(self.robot_geoms.max()) + 1 if len(self.robot_geoms) else 0
+        self.robot_span = (lo, hi)
+        self._robot_sel = self.robot_geoms - lo
+
+    def scene_boxes(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+        """World bounding boxes (centres, half sizes) of :attr:`scene_geoms` now."""
+        g = self.scene_geoms
+        rot = data.geom_xmat[g].reshape(-1, 3, 3)
+        centre = data.geom_xpos[g] + np.einsum("nij,nj->ni", rot, self._scene_c)
+        return centre, np.einsum("nij,nj->ni", np.abs(rot), self._scene_h)
+
+    def close(self, xpos, xmat, scene, within: float, pairs: str = "clearance") -> np.ndarray:
+        """For each of ``k`` robot poses, whether some robot-scene pair's bounding boxes
+        come within ``within`` (m) of each other on every axis.
+
+        Args:
+            xpos, xmat: (k, m, 3) and (k, m, 9) world poses of the geoms
+                ``robot_span[0]`` to ``robot_span[1] - 1`` (those of :attr:`robot_geoms`
+                are read; a slice of ``data.geom_xpos`` and ``geom_xmat``).
+            scene: :meth:`scene_boxes`.
+            within: the distance asked about; 0 asks whether boxes overlap.
+            pairs: ``"clearance"`` (the pairs :meth:`distance` measures) or
+                ``"contact"`` (every pair ``mj_collision`` may report).
+
+        Returns:
+            (k,) bool. False proves the pose is farther than ``within`` from the scene
+            (by those pairs); True only says the boxes do not prove it.
+        """
+        sel = self._robot_sel
+        k, n = xpos.shape[0], len(sel)
+        rot = xmat[:, sel].reshape(k, n, 3, 3)
+        half = (np.abs(rot) @ self._robot_h[:, :, None])[..., 0]
+        centre = xpos[:, sel]
+        if self._robot_c_any:
+            centre = centre + (rot @ self._robot_c[:, :, None])[..., 0]
+        sc, sh = scene
+        # Only scene boxes near the box around every robot geom of every pose can be
+        # near one of them.
+        lo = (centre - half).min(axis=(0, 1)) - within
+        hi = (centre + half).max(axis=(0, 1)) + within
+        cand = np.flatnonzero(((sc + sh >= lo) & (sc - sh <= hi)).all(axis=1))
+        if not len(cand):
+            return np.zeros(k, dtype=bool)
+        sc, sh, mask = sc[cand], sh[cand], self._masks[pairs][:, cand]
+        gap = np.abs(centre[:, :, None, :] - sc) - half[:, :, None, :] - sh
+        return ((gap < within).all(axis=3) & mask).any(axis=(1, 2))
 
     def distance(self, data: mujoco.MjData, within: float = POSE_MARGIN_M) -> float:
         """The smallest robot-to-scene distance (m) after the last kinematics, capped at
@@ -186,11 +259,16 @@ class Robot:
     def stand_facing(self, point, heading: float, reach: float) -> tuple[float, float, float]:
         """Place the base facing ``heading`` with its shoulder axis ``reach`` m short of
         ``point`` (horizontally, along the heading); returns the base pose used."""
+        base = self._facing(point, heading, reach)
+        self.set_base_pose(*base)
+        return base
+
+    def _facing(self, point, heading: float, reach: float) -> tuple[float, float, float]:
+        """The base pose :meth:`stand_facing` takes (nothing is moved)."""
         c, s = math.cos(heading), math.sin(heading)
         sx, sy = point[0] - reach * c, point[1] - reach * s
         bx = sx - c * self._shoulder[0] + s * self._shoulder[1]
         by = sy - s * self._shoulder[0] - c * self._shoulder[1]
-        self.set_base_pose(bx, by, heading)
         return (bx, by, heading)
 
     # ------------------------------------------------------------------ the arm
@@ -333,32 +411,13 @@ class Robot:
             Where the sonar really is, whether the pose is possible, the base pose and
             the clearance.
         """
-        ox, oy, oz = float(origin[0]), float(origin[1]), float(origin[2])
-        dx, dy, dz = float(direction[0]), float(direction[1]), float(direction[2])
-        norm = math.sqrt(dx * dx + dy * dy + dz * dz)
-        dx, dy, dz = dx / norm, dy / norm, dz / norm
-        horizontal = math.hypot(dx, dy)
-        if horizontal > 1e-6:
-            yaw = math.atan2(dy, dx)
-        elif heading is not None:
-            yaw = heading
-        else:
-            bx, by, _ = self.base_pose
-            yaw = math.atan2(oy - by, ox - bx)
-        pitch = math.atan2(-dz, horizontal)
-        ls = self.tool_length["sonar"]
-        # Wrist pitch axis behind the sonar along the beam; its height fixes how far
-        # out the wrist may stand.
-        wz = oz - ls * dz - self._shoulder[2]
-        max_r2 = (0.98 * self._reach) ** 2 - wz * wz
-        longest = math.sqrt(max_r2) if max_r2 > 0.0 else 0.0
+        ox, oy, oz, yaw, pitch, horizontal, longest = self._aim(origin, direction, heading)
         tried = _REACHES if reach is None else (reach,)
         reaches = dict.fromkeys(max(min(r, longest), 0.12) for r in tried)
         best = None
         for reach in reaches:
-            r = reach + ls * horizontal  # sonar distance from the shoulder axis, in plane
-            base = self.stand_facing((ox, oy), yaw, r)
-            (q1, q2, q3), reachable = self._plane_ik(r, oz - self._shoulder[2], pitch, ls)
+            base, (q1, q2, q3), reachable = self._solve(ox, oy, oz, yaw, pitch, horizontal, reach)
+            self.set_base_pose(*base)
             self.set_arm((0.0, q1, q2, q3, 0.0))
             mujoco.mj_kinematics(self.model, self.data)
             clear = self.clearance.distance(self.data, self.margin) if check else self.margin
@@ -384,6 +443,139 @@ class Robot:
             reachable=bool(reachable),
             reach=float(reach),
         )
+
+    def _aim(self, origin, direction, heading):
+        """The sonar pose's geometry: ``(ox, oy, oz, yaw, pitch, horizontal, longest)``:
+        the base heading, the beam's downward pitch and horizontal share, and the longest
+        wrist reach the arm has at that height (m)."""
+        ox, oy, oz = float(origin[0]), float(origin[1]), float(origin[2])
+        dx, dy, dz = float(direction[0]), float(direction[1]), float(direction[2])
+        norm = math.sqrt(dx * dx + dy * dy + dz * dz)
+        dx, dy, dz = dx / norm, dy / norm, dz / norm
+        horizontal = math.hypot(dx, dy)
+        if horizontal > 1e-6:
+            yaw = math.atan2(dy, dx)
+        elif heading is not None:
+            yaw = heading
+        else:
+            bx, by, _ = self.base_pose
+            yaw = math.atan2(oy - by, ox - bx)
+        pitch = math.atan2(-dz, horizontal)
+        # Wrist pitch axis behind the sonar along the beam; its height fixes how far
+        # out the wrist may stand.
+        wz = oz - self.tool_length["sonar"] * dz - self._shoulder[2]
+        max_r2 = (0.98 * self._reach) ** 2 - wz * wz
+        longest = math.sqrt(max_r2) if max_r2 > 0.0 else 0.0
+        return ox, oy, oz, yaw, pitch, horizontal, longest
+
+    def _solve(self, ox, oy, oz, yaw, pitch, horizontal, reach):
+        """Base pose, pitch joints and reachability of a sonar pose from one wrist reach."""
+        ls = self.tool_length["sonar"]
+        r = reach + ls * horizontal  # sonar distance from the shoulder axis, in plane
+        base = self._facing((ox, oy), yaw, r)
+        q, reachable = self._plane_ik(r, oz - self._shoulder[2], pitch, ls)
+        return base, q, reachable
+
+    def _put(self, base, q) -> None:
+        """Base and arm joints to ``base`` and ``(0, *q, 0)``, then ``mj_kinematics``: a
+        pose for reading only (velocities and servo set points are left alone)."""
+        qpos, (b0, b1, b2), (a0, a1, a2, a3, a4) = self.data.qpos, self._base_q, self._arm_q
+        qpos[b0], qpos[b1], qpos[b2] = base
+        qpos[a0], qpos[a4] = 0.0, 0.0
+        qpos[a1], qpos[a2], qpos[a3] = q
+        mujoco.mj_kinematics(self.model, self.data)
+
+    def sonar_poses(self, origins, directions, heading: float | None = None, targets=None):
+        """:meth:`pose_sonar` for many sonar poses at once, as a sensing procedure takes them.
+
+        For each ``i``: the pose planned at ``origins[i]`` beaming along ``directions[i]``
+        (``pose_sonar(origins[i], directions[i], heading)``: IK, clearance with the
+        margin, other wrist reaches when the first fails); when it is possible, the pose
+        the arm really takes at ``targets[i]`` (the command plus the arm's error) from the
+        planned wrist reach (``pose_sonar(targets[i], ..., check=False, reach=...)``);
+        and MuJoCo's collision pass on that pose (:meth:`contact_depth`).
+
+        The answers are those of the one-at-a-time calls, by construction: the same IK
+        code and MuJoCo's own kinematics for every pose. What is batched is the
+        clearance: every robot geom's bounding box against every scene geom's, for all
+        poses at once; only a pose whose boxes come within the margin (or that the
+        arm cannot reach from its first wrist reach) is planned again by
+        :meth:`pose_sonar` itself, which measures those pairs with ``mj_geomDistance``;
+        and only a taken pose whose boxes overlap goes through ``mj_collision`` (boxes
+        apart cannot be in contact). The robot is left in one of the poses; its
+        velocities and servo set points are not touched, so the caller parks it.
+
+        Args:
+            origins: (k, 3) commanded sonar positions (m, world frame).
+            directions: (k, 3) beam directions (or one (3,) for all).
+            heading: base heading for (near-)vertical beams.
+            targets: (k, 3) where the arm really puts the sonar; None: at the command
+                (the pose taken is the planned one).
+
+        Returns:
+            ``(ok, origin, direction, depth)``: (k,) whether each pose is possible; (k, 3)
+            the sonar site's real position and beam axis in the pose taken (undefined
+            where not ok); (k,) the deepest contact MuJoCo finds in it (0 where not ok).
+        """
+        origins = np.asarray(origins, dtype=float).reshape(-1, 3)
+        k = len(origins)
+        dirs = np.broadcast_to(np.asarray(directions, dtype=float), (k, 3))
+        ok = np.zeros(k, dtype=bool)
+        origin, direction, depth = np.zeros((k, 3)), np.zeros((k, 3)), np.zeros(k)
+        if k == 0:
+            return ok, origin, direction, depth
+        vertical = np.hypot(dirs[:, 0], dirs[:, 1]) <= 2e-6 * np.linalg.norm(dirs, axis=1)
+        if heading is None and vertical.any():  # the heading follows the base: in order
+            for i in range(k):
+                pose = self.pose_sonar(origins[i], dirs[i], heading)
+                ok[i] = pose.ok
+                if pose.ok and targets is not None:
+                    pose = self.pose_sonar(targets[i], dirs[i], heading, False, pose.reach)
+                origin[i], direction[i] = pose.origin, pose.direction
+                depth[i] = self.contact_depth() if ok[i] else 0.0
+            return ok, origin, direction, depth
+        cl = self.clearance
+        rg = slice(*cl.robot_span)
+        xpos, xmat = self.data.geom_xpos, self.data.geom_xmat
+        spos, smat = self.data.site_xpos[self.sonar_site], self.data.site_xmat[self.sonar_site]
+        gpos = np.empty((k, rg.stop - rg.start, 3))
+        gmat = np.empty((k, rg.stop - rg.start, 9))
+        first, poses = _REACHES[0], []
+        for i in range(k):
+            ox, oy, oz, yaw, pitch, horizontal, longest = self._aim(origins[i], dirs[i], heading)
+            reach = max(min(first, longest), 0.12)
+            base, q, reachable = self._solve(ox, oy, oz, yaw, pitch, horizontal, reach)
+            self._put(base, q)
+            gpos[i], gmat[i] = xpos[rg], xmat[rg]
+            origin[i], direction[i] = spos, smat[2::3]
+            poses.append([reachable, reach, base, q])
+        scene = cl.scene_boxes(self.data)
+        near = cl.close(gpos, gmat, scene, self.margin + _SLACK_M, "clearance")
+        for i in np.flatnonzero(near | ~np.array([p[0] for p in poses])):
+            pose = self.pose_sonar(origins[i], dirs[i], heading)  # the full search, exact
+            poses[i][0:3] = pose.ok, pose.reach, pose.base
+            if not pose.ok:
+                continue
+            poses[i][3] = self.arm_qpos[1:4].tolist()
+            gpos[i], gmat[i] = xpos[rg], xmat[rg]
+            origin[i], direction[i] = pose.origin, pose.direction
+        for i in range(k):
+            ok[i] = poses[i][0]
+        if targets is not None:
+            targets = np.asarray(targets, dtype=float).reshape(-1, 3)
+            for i in np.flatnonzero(ok):
+                aim = self._aim(targets[i], dirs[i], heading)
+                reach = max(min(poses[i][1], aim[6]), 0.12)
+                base, q, _ = self._solve(*aim[:6], reach)
+                self._put(base, q)
+                gpos[i], gmat[i] = xpos[rg], xmat[rg]
+                origin[i], direction[i] = spos, smat[2::3]
+                poses[i][2:4] = base, q
+        touching = ok & cl.close(gpos, gmat, scene, _SLACK_M, "contact")
+        for i in np.flatnonzero(touching):
+            self._put(poses[i][2], poses[i][3])
+            depth[i] = self.contact_depth()
+        return ok, origin, direction, depth
 
     def contact_depth(self) -> float:
         """The deepest contact (m, 0 when none) between the robot and the object or the

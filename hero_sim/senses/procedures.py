@@ -397,18 +397,30 @@ class _Sonar:
             targets = origins + scale * self.rng.standard_normal(origins.shape)
         axes = np.broadcast_to(np.asarray(direction, dtype=float), origins.shape)
         moved = targets is not origins  # the arm's error moves each pose from its command
-        posed, before = [], []
-        for o, t, a in zip(origins, targets, axes):
-            before.append(dataclasses.replace(self.poses))
-            posed.append(self._pose(o, t if moved else o, a, heading))
-        taken = [i for i, q in enumerate(posed) if q is not None]
+        start = dataclasses.replace(self.poses)
+        if self.robot is None:  # a bare scene (tests): the sonar is wherever it is put
+            ok = np.ones(len(origins), dtype=bool)
+            where, axis, depth = targets, axes, np.zeros(len(origins))
+        else:
+            # Planned as commanded (the margin absorbs the arm's tracking error), then
+            # taken with the error, from the same base placement; each pose taken is
+            # checked by MuJoCo's collision pass (Robot.sonar_poses, as _pose does).
+            ok, where, axis, depth = self.robot.sonar_poses(
+                origins, axes, heading, targets if moved else None
+            )
+            st = self.poses
+            st.checked += len(origins)
+            st.refused += int(np.count_nonzero(~ok))
+            st.colliding += int(np.count_nonzero(depth > 0.0))
+            st.max_penetration_m = max(st.max_penetration_m, float(depth.max(initial=0.0)))
+        taken = np.flatnonzero(ok)
         out: list[Ping | None] = [None] * len(origins)
-        if taken:
+        if len(taken):
             cast = sonar.ping_many(
                 self.model,
                 self.data,
-                np.array([posed[i][0] for i in taken]),
-                np.array([posed[i][1] for i in taken]),
+                where[taken],
+                axis[taken],
                 self.rng,
                 self.noise,
                 beam=self.beam,
@@ -418,7 +430,7 @@ class _Sonar:
                 out[i] = p
                 self.pings.append(p)
                 self.commanded.append(origins[i])
-        self._line = (out, before)
+        self._line = (out, start, ok, depth)
         return out
 
     def discard(self, unused: Sequence[Ping | None]) -> None:
@@ -426,9 +438,16 @@ class _Sonar:
         first of ``unused`` on: cast ahead of a sweep's end, never taken."""
         if not len(unused):
             return
-        out, before = self._line
+        out, start, ok, depth = self._line
         first = len(out) - len(unused)
-        self.poses = before[first]
+        if self.robot is not None:  # the pose checks of the pings kept
+            start.checked += first
+            start.refused += int(np.count_nonzero(~ok[:first]))
+            start.colliding += int(np.count_nonzero(depth[:first] > 0.0))
+            start.max_penetration_m = max(
+                start.max_penetration_m, float(depth[:first].max(initial=0.0))
+            )
+        self.poses = start
         k = sum(p is not None for p in unused)
         if k:
             del self.pings[-k:], self.commanded[-k:]

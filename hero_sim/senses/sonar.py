@@ -178,6 +178,39 @@ def beam_frame(direction, side=None) -> np.ndarray:
     return np.array([[sx, yx, zx], [sy, yy, zy], [sz, yz, zz]])
 
 
+def beam_frames(directions, sides=None) -> np.ndarray:
+    """:func:`beam_frame` for ``k`` beams at once: (k, 3, 3), the same arithmetic in the
+    same order elementwise (so the same bits).
+
+    Args:
+        directions: (k, 3) beam axes.
+        sides: None, or (k, 3) vectors fixing each pattern's roll.
+    """
+    z = np.asarray(directions, dtype=float).reshape(-1, 3)
+    zx, zy, zz = z[:, 0], z[:, 1], z[:, 2]
+    n = np.sqrt(zx * zx + zy * zy + zz * zz)
+    zx, zy, zz = zx / n, zy / n, zz / n
+    if sides is None:
+        sx, sy, sz = -zy, zx.copy(), np.zeros(len(z))  # up x z
+        vertical = sx * sx + sy * sy < 1e-18
+        if vertical.any():
+            sx[vertical], sy[vertical] = 1.0, 0.0
+    else:
+        side = np.broadcast_to(np.asarray(sides, dtype=float), z.shape)
+        sx, sy, sz = side[:, 0], side[:, 1], side[:, 2]
+    dot = sx * zx + sy * zy + sz * zz
+    sx, sy, sz = sx - dot * zx, sy - dot * zy, sz - dot * zz
+    n = np.sqrt(sx * sx + sy * sy + sz * sz)
+    sx, sy, sz = sx / n, sy / n, sz / n
+    out = np.empty((len(z), 3, 3))
+    out[:, 0, 0], out[:, 1, 0], out[:, 2, 0] = sx, sy, sz
+    out[:, 0, 1] = zy * sz - zz * sy
+    out[:, 1, 1] = zz * sx - zx * sz
+    out[:, 2, 1] = zx * sy - zy * sx
+    out[:, 0, 2], out[:, 1, 2], out[:, 2, 2] = zx, zy, zz
+    return out
+
+
 class _Cache:
     """Per-beam constants every ping reuses."""
 
@@ -302,10 +335,7 @@ def ping_many(
     if k == 0:
         return []
     axes = np.broadcast_to(np.asarray(directions, dtype=float), (k, 3))
-    side_rows = None if sides is None else np.broadcast_to(np.asarray(sides, float), (k, 3))
-    frames = np.stack(
-        [beam_frame(axes[i], None if side_rows is None else side_rows[i]) for i in range(k)]
-    )
+    frames = beam_frames(axes, sides)
     n = beam.n_rays
     if noise:
         half = np.maximum(0.5, beam.half_angle_deg + beam.edge_jitter_deg * rng.standard_normal(k))
@@ -328,19 +358,22 @@ def ping_many(
     )
     dist = hits.dist.reshape(k, n)
     echo = (dist >= beam.min_range_in * INCH) & (np.abs(hits.cos.reshape(k, n)) >= cache.cos_cut)
-    heard = echo.any(axis=1)
+    heard = echo.any(axis=1).tolist()
     nearest = np.argmin(np.where(echo, dist, np.inf), axis=1)
-    geoms = hits.geom.reshape(k, n)
+    rows = np.arange(k)
+    ranges = dist[rows, nearest].tolist()
+    geoms = hits.geom.reshape(k, n)[rows, nearest].tolist()
+    beams = frames[:, :, 2].copy()
+    frac, const = beam.range_noise_frac, beam.range_noise_in * INCH
     out = []
     for i in range(k):
         rng_m: float | None = None
         geom = -1
         if heard[i] and not (noise and rng.random() < beam.dropout):
-            j = int(nearest[i])
-            rng_m = float(dist[i, j])
-            geom = int(geoms[i, j])
+            rng_m = ranges[i]
+            geom = geoms[i]
             if noise:
-                sigma = beam.range_noise_frac * rng_m + beam.range_noise_in * INCH
+                sigma = frac * rng_m + const
                 rng_m = max(0.0, rng_m + sigma * float(rng.standard_normal()))
-        out.append(Ping(origins[i], frames[i, :, 2].copy(), rng_m, dirs[i], dist[i], echo[i], geom))
+        out.append(Ping(origins[i], beams[i], rng_m, dirs[i], dist[i], echo[i], geom))
     return out

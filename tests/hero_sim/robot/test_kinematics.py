@@ -126,6 +126,58 @@ def test_clearance_is_the_brute_force_distance(box_world):
     assert seen_close > 5  # the poses did reach into the box: the test could fail
 
 
+def _one_at_a_time(robot, origins, directions, heading, targets):
+    """What Robot.sonar_poses must equal: pose_sonar per pose, then the pose taken at the
+    target from the planned reach, then MuJoCo's collision pass on it."""
+    out = []
+    for i in range(len(origins)):
+        pose = robot.pose_sonar(origins[i], directions[i], heading)
+        ok = pose.ok
+        if ok and targets is not None:
+            pose = robot.pose_sonar(targets[i], directions[i], heading, False, pose.reach)
+        out.append((ok, pose.origin, pose.direction, robot.contact_depth() if ok else 0.0))
+    return out
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_sonar_poses_are_the_one_at_a_time_poses(box_world, seed):
+    """The batched planner (bounding boxes of all poses at once, the exact search only
+    where they come close) gives exactly pose_sonar's answers, refusals and the
+    collision pass's depths included, on poses in, around and over the box."""
+    robot = box_world.robot
+    box_world.place_object()
+    rng = np.random.default_rng(seed)
+    k = 40
+    origins = np.c_[rng.uniform(-0.5, 0.5, (k, 2)), rng.uniform(0.02, 0.6, k)]
+    if seed % 2:  # straight down, as D-Scans and surveys look
+        directions, heading = np.tile((0.0, 0.0, -1.0), (k, 1)), float(rng.uniform(-3, 3))
+    else:
+        a, e = rng.uniform(-math.pi, math.pi, k), rng.uniform(-1.2, 0.8, k)
+        directions, heading = np.c_[np.cos(a) * np.cos(e), np.sin(a) * np.cos(e), np.sin(e)], None
+    targets = None if seed == 0 else origins + rng.normal(0, 0.004, origins.shape)
+    ok, origin, direction, depth = robot.sonar_poses(origins, directions, heading, targets)
+    want = _one_at_a_time(robot, origins, directions, heading, targets)
+    assert ok.tolist() == [w[0] for w in want]
+    assert 0 < ok.sum() < k  # some poses refused, some taken: both paths ran
+    for i in np.flatnonzero(ok):
+        assert np.array_equal(origin[i], want[i][1]) and np.array_equal(direction[i], want[i][2])
+        assert depth[i] == want[i][3]
+
+
+def test_sonar_poses_check_contact_of_the_pose_taken(box_world):
+    """A pose planned clear of the box but taken with a large arm error inside it: the
+    batch's collision pass finds the contact, as the one-at-a-time check does."""
+    robot = box_world.robot
+    box_world.place_object()
+    origins = np.array([[0.28, 0.0, 0.05], [0.5, 0.0, 0.05]])
+    directions = np.array([[-1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])
+    targets = origins - np.array([[0.12, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    ok, _, _, depth = robot.sonar_poses(origins, directions, None, targets)
+    want = _one_at_a_time(robot, origins, directions, None, targets)
+    assert ok.all() and depth[0] > 0.0 and depth[1] == 0.0
+    assert depth.tolist() == [w[3] for w in want]
+
+
 def test_pose_sonar_keeps_the_robot_clear_of_the_object(box_world):
     """A D-Scan pose past the far face: kinematics alone puts the chassis into the box;
     the checked pose stands the base back, and MuJoCo's collision pass finds no contact."""

@@ -163,3 +163,14 @@ def test_ping_many_casts_what_single_pings_cast(box_world, engine):
         for _ in range(2)
     )
     assert a == b and any(r is not None for r in a)
+
+
+def test_beam_frames_are_beam_frame_bit_for_bit():
+    rng = np.random.default_rng(0)
+    axes = rng.normal(size=(500, 3))
+    axes[:20, :2] = 0.0  # vertical beams
+    axes[20:40, :2] *= 1e-10
+    for sides in (None, rng.normal(size=(500, 3))):
+        frames = sonar.beam_frames(axes, sides)
+        one = [sonar.beam_frame(axes[i], None if sides is None else sides[i]) for i in range(500)]
+        assert np.array_equal(frames, np.stack(one))
