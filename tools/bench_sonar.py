@@ -17,7 +17,9 @@ Prints, in one run:
 
 ``--run SCENARIO`` instead times the run phase of a robot scenario's first cs-id3 run (its
 physics prepared first, as ``tools/bench_robot.py`` does) and counts its procedure
-instances and pings; it uses only APIs that main has too, so that
+instances and pings, with the CPU time spent inside them (sensing alone: the run phase
+also holds the learner, moving costs and, where execution noise is on and grasps are no
+longer prepared up front, live grasp physics); it uses only APIs that main has too, so that
 ``PYTHONPATH=/path/to/main python tools/bench_sonar.py --run expanded`` measures main::
 
     python tools/bench_sonar.py --run expanded
@@ -240,11 +242,13 @@ def run_phase(scenario: str) -> None:
     knowledge = prepare_knowledge(sc)
     prepared = time.perf_counter() - t0
     spec = plan_runs(sc, ["cs-id3"], sc.seed, knowledge)[0]
-    count = {"procedures": 0, "pings": 0}
+    count = {"procedures": 0, "pings": 0, "cpu": 0.0}
     real = procedures.run_procedure
 
     def counted(*a, **k):
+        c0 = time.process_time()
         r = real(*a, **k)
+        count["cpu"] += time.process_time() - c0
         count["procedures"] += 1
         count["pings"] += len(r.pings)
         return r
@@ -264,6 +268,12 @@ def run_phase(scenario: str) -> None:
         f"instances, {count['pings']} pings"
     )
     print(f"  CPU per ping {1e6 * cpu / n:.0f} us, per procedure instance {1e3 * cpu / k:.1f} ms")
+    sensing = count["cpu"]
+    print(
+        f"  sensing alone (inside run_procedure): {sensing:.1f} s CPU "
+        f"({sensing / max(cpu, 1e-9):.0%} of the run), per ping {1e6 * sensing / n:.0f} us, "
+        f"per procedure instance {1e3 * sensing / k:.1f} ms"
+    )
 
 
 def main() -> None:

@@ -540,15 +540,18 @@ class Robot:
         spos, smat = self.data.site_xpos[self.sonar_site], self.data.site_xmat[self.sonar_site]
         gpos = np.empty((k, rg.stop - rg.start, 3))
         gmat = np.empty((k, rg.stop - rg.start, 9))
-        first, poses = _REACHES[0], []
-        for i in range(k):
-            ox, oy, oz, yaw, pitch, horizontal, longest = self._aim(origins[i], dirs[i], heading)
-            reach = max(min(first, longest), 0.12)
-            base, q, reachable = self._solve(ox, oy, oz, yaw, pitch, horizontal, reach)
-            self._put(base, q)
+        dir_rows = dirs.tolist()
+        poses = self._solve_line(origins.tolist(), dir_rows, heading, None)
+        m, d, qpos = self.model, self.data, self.data.qpos
+        (b0, b1, b2), (a0, a1, a2, a3, a4) = self._base_q, self._arm_q
+        qpos[a0], qpos[a4] = 0.0, 0.0
+        site = targets is None  # else the pose taken replaces the planned one
+        for i, (_, _, (bx, by, byaw), (q1, q2, q3)) in enumerate(poses):
+            qpos[b0], qpos[b1], qpos[b2], qpos[a1], qpos[a2], qpos[a3] = bx, by, byaw, q1, q2, q3
+            mujoco.mj_kinematics(m, d)
             gpos[i], gmat[i] = xpos[rg], xmat[rg]
-            origin[i], direction[i] = spos, smat[2::3]
-            poses.append([reachable, reach, base, q])
+            if site:
+                origin[i], direction[i] = spos, smat[2::3]
         scene = cl.scene_boxes(self.data)
         near = cl.close(gpos, gmat, scene, self.margin + _SLACK_M, "clearance")
         for i in np.flatnonzero(near | ~np.array([p[0] for p in poses])):
@@ -562,12 +565,27 @@ class Robot:
         for i in range(k):
             ok[i] = poses[i][0]
         if targets is not None:
-            targets = np.asarray(targets, dtype=float).reshape(-1, 3)
-            for i in np.flatnonzero(ok):
-                aim = self._aim(targets[i], dirs[i], heading)
-                reach = max(min(poses[i][1], aim[6]), 0.12)
-                base, q, _ = self._solve(*aim[:6], reach)
-                self._put(base, q)
+            taken = np.flatnonzero(ok).tolist()
+            points = np.asarray(targets, dtype=float).reshape(-1, 3).tolist()
+            moved = self._solve_line(
+                [points[i] for i in taken],
+                [dir_rows[i] for i in taken],
+                heading,
+                [poses[i][1] for i in taken],
+            )
+            qpos[a0], qpos[a4] = 0.0, 0.0
+            for i, (_, _, base, q) in zip(taken, moved):
+                bx, by, byaw = base
+                q1, q2, q3 = q
+                qpos[b0], qpos[b1], qpos[b2], qpos[a1], qpos[a2], qpos[a3] = (
+                    bx,
+                    by,
+                    byaw,
+                    q1,
+                    q2,
+                    q3,
+                )
+                mujoco.mj_kinematics(m, d)
                 gpos[i], gmat[i] = xpos[rg], xmat[rg]
                 origin[i], direction[i] = spos, smat[2::3]
                 poses[i][2:4] = base, q
@@ -576,6 +594,60 @@ class Robot:
             self._put(poses[i][2], poses[i][3])
             depth[i] = self.contact_depth()
         return ok, origin, direction, depth
+
+    def _solve_line(self, points, directions, heading, reaches):
+        """``[reachable, reach, base, q]`` of sonar poses at ``points`` (lists of 3
+        floats) beaming along ``directions``: :meth:`_aim` and :meth:`_solve` from the
+        first wrist reach (or ``reaches[i]``, clamped as :meth:`pose_sonar` clamps it),
+        written out in one loop -- the same operations in the same order, so the same
+        bits (tests/hero_sim/robot/test_kinematics.py checks it). Needs ``heading`` for
+        vertical beams."""
+        acos, atan2, cos, hypot, sin, sqrt = (
+            math.acos,
+            math.atan2,
+            math.cos,
+            math.hypot,
+            math.sin,
+            math.sqrt,
+        )
+        ls = self.tool_length["sonar"]
+        sh0, sh1, sh2 = self._shoulder
+        l1, l2 = self._l1, self._l2
+        reach2 = (0.98 * self._reach) ** 2
+        el_num = l1 * l1
+        el_den = 2.0 * l1 * l2
+        limits = self._arm_range[1:4]
+        first = _REACHES[0]
+        out = []
+        for i, ((ox, oy, oz), (dx, dy, dz)) in enumerate(zip(points, directions)):
+            norm = sqrt(dx * dx + dy * dy + dz * dz)
+            dx, dy, dz = dx / norm, dy / norm, dz / norm
+            horizontal = hypot(dx, dy)
+            yaw = atan2(dy, dx) if horizontal > 1e-6 else heading
+            pitch = atan2(-dz, horizontal)
+            wz = oz - ls * dz - sh2
+            max_r2 = reach2 - wz * wz
+            longest = sqrt(max_r2) if max_r2 > 0.0 else 0.0
+            reach = max(min(first if reaches is None else reaches[i], longest), 0.12)
+            r = reach + ls * horizontal
+            c, s = cos(yaw), sin(yaw)
+            sx, sy = ox - r * c, oy - r * s
+            base = (sx - c * sh0 + s * sh1, sy - s * sh0 - c * sh1, yaw)
+            # _plane_ik(r, oz - sh2, pitch, ls)
+            cp, sp = cos(pitch), sin(pitch)
+            wr, wz = r - ls * cp, oz - sh2 + ls * sp
+            cos_el = (wr * wr + wz * wz - el_num - l2 * l2) / el_den
+            ok = -1.0 <= cos_el <= 1.0
+            cos_el = min(1.0, max(-1.0, cos_el))
+            elbow = acos(cos_el)
+            shoulder = atan2(-wz, wr) - atan2(l2 * sin(elbow), l1 + l2 * cos_el)
+            q = [shoulder, elbow, pitch - shoulder - elbow]
+            for j, (lo, hi) in enumerate(limits):
+                if not lo <= q[j] <= hi:
+                    ok = False
+                    q[j] = min(hi, max(lo, q[j]))
+            out.append([ok, reach, base, q])
+        return out
 
     def contact_depth(self) -> float:
         """The deepest contact (m, 0 when none) between the robot and the object or the
