@@ -524,8 +524,9 @@ class Robot:
         origin, direction, depth = np.zeros((k, 3)), np.zeros((k, 3)), np.zeros(k)
         if k == 0:
             return ok, origin, direction, depth
-        vertical = np.hypot(dirs[:, 0], dirs[:, 1]) <= 2e-6 * np.linalg.norm(dirs, axis=1)
-        if heading is None and vertical.any():  # the heading follows the base: in order
+        dir_rows = dirs.tolist()
+        poses = self._solve_line(origins.tolist(), dir_rows, heading, None)
+        if poses is None:  # a vertical beam without a heading follows the base: in order
             for i in range(k):
                 pose = self.pose_sonar(origins[i], dirs[i], heading)
                 ok[i] = pose.ok
@@ -540,8 +541,6 @@ class Robot:
         spos, smat = self.data.site_xpos[self.sonar_site], self.data.site_xmat[self.sonar_site]
         gpos = np.empty((k, rg.stop - rg.start, 3))
         gmat = np.empty((k, rg.stop - rg.start, 9))
-        dir_rows = dirs.tolist()
-        poses = self._solve_line(origins.tolist(), dir_rows, heading, None)
         m, d, qpos = self.model, self.data, self.data.qpos
         (b0, b1, b2), (a0, a1, a2, a3, a4) = self._base_q, self._arm_q
         qpos[a0], qpos[a4] = 0.0, 0.0
@@ -600,8 +599,8 @@ class Robot:
         floats) beaming along ``directions``: :meth:`_aim` and :meth:`_solve` from the
         first wrist reach (or ``reaches[i]``, clamped as :meth:`pose_sonar` clamps it),
         written out in one loop -- the same operations in the same order, so the same
-        bits (tests/hero_sim/robot/test_kinematics.py checks it). Needs ``heading`` for
-        vertical beams."""
+        bits (tests/hero_sim/robot/test_kinematics.py checks it). None when a beam is
+        vertical and ``heading`` is None (then the base's own pose sets the heading)."""
         acos, atan2, cos, hypot, sin, sqrt = (
             math.acos,
             math.atan2,
@@ -623,7 +622,12 @@ class Robot:
             norm = sqrt(dx * dx + dy * dy + dz * dz)
             dx, dy, dz = dx / norm, dy / norm, dz / norm
             horizontal = hypot(dx, dy)
-            yaw = atan2(dy, dx) if horizontal > 1e-6 else heading
+            if horizontal > 1e-6:
+                yaw = atan2(dy, dx)
+            elif heading is None:
+                return None
+            else:
+                yaw = heading
             pitch = atan2(-dz, horizontal)
             wz = oz - ls * dz - sh2
             max_r2 = reach2 - wz * wz

@@ -344,7 +344,7 @@ def ping_many(
         local = np.stack([st * cache.cphi, st * cache.sphi, np.cos(t)], axis=-1)
     else:
         local = np.broadcast_to(cache.nominal, (k, n, 3))
-    dirs = np.einsum("knj,kij->kni", local, frames)  # each ping's local @ frame.T
+    dirs = _rotate(local, frames)  # each ping's local @ frame.T
     hits = raycast.cast_rays(
         model,
         data,
@@ -375,5 +375,32 @@ def ping_many(
             if noise:
                 sigma = frac * rng_m + const
                 rng_m = max(0.0, rng_m + sigma * float(rng.standard_normal()))
-        out.append(Ping(origins[i], beams[i], rng_m, dirs[i], dist[i], echo[i], geom))
+        out.append(_ping(origins[i], beams[i], rng_m, dirs[i], dist[i], echo[i], geom))
     return out
+
+
+def _rotate(local: np.ndarray, frames: np.ndarray) -> np.ndarray:
+    """``einsum("knj,kij->kni", local, frames)``, the same sums in the same order
+    (``(j0 + j2) + j1``, as numpy's einsum adds three terms; bit for bit, tested) at half
+    its cost."""
+    out = (
+        local[:, :, None, 0] * frames[:, None, :, 0] + local[:, :, None, 2] * frames[:, None, :, 2]
+    )
+    out += local[:, :, None, 1] * frames[:, None, :, 1]
+    return out
+
+
+def _ping(origin, direction, range_m, directions, distances, echoes, geom) -> Ping:
+    """A :class:`Ping`, built without the frozen dataclass's per-field checks (a scan
+    line makes many)."""
+    p = object.__new__(Ping)
+    p.__dict__.update(
+        origin=origin,
+        direction=direction,
+        range=range_m,
+        directions=directions,
+        distances=distances,
+        echoes=echoes,
+        geom=geom,
+    )
+    return p

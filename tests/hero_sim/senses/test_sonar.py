@@ -174,3 +174,14 @@ def test_beam_frames_are_beam_frame_bit_for_bit():
         frames = sonar.beam_frames(axes, sides)
         one = [sonar.beam_frame(axes[i], None if sides is None else sides[i]) for i in range(500)]
         assert np.array_equal(frames, np.stack(one))
+
+
+def test_rotating_a_line_of_cones_is_einsum_bit_for_bit():
+    """ping_many's rotation of each ping's cone into its frame adds the three terms in
+    numpy einsum's order: the same directions, so the same rays, as before it."""
+    rng = np.random.default_rng(1)
+    for k in (1, 10, 57):
+        frames = rng.normal(size=(k, 3, 3))
+        for local in (rng.normal(size=(k, 81, 3)), np.broadcast_to(sonar.BEAM.cone(), (k, 81, 3))):
+            want = np.einsum("knj,kij->kni", local, frames)
+            assert np.array_equal(sonar._rotate(local, frames), want)
