@@ -519,7 +519,9 @@ class Robot:
         """
         origins = np.asarray(origins, dtype=float).reshape(-1, 3)
         k = len(origins)
-        dirs = np.broadcast_to(np.asarray(directions, dtype=float), (k, 3))
+        dirs = np.asarray(directions, dtype=float)
+        if dirs.shape != (k, 3):
+            dirs = np.broadcast_to(dirs, (k, 3))
         ok = np.zeros(k, dtype=bool)
         origin, direction, depth = np.zeros((k, 3)), np.zeros((k, 3)), np.zeros(k)
         if k == 0:

@@ -395,7 +395,7 @@ class _Sonar:
         elif self.noise and self.beam.position_jitter_in > 0:
             scale = self.beam.position_jitter_in * INCH
             targets = origins + scale * self.rng.standard_normal(origins.shape)
-        axes = np.broadcast_to(np.asarray(direction, dtype=float), origins.shape)
+        axes = _rows(direction, len(origins))
         moved = targets is not origins  # the arm's error moves each pose from its command
         start = dataclasses.replace(self.poses)
         if self.robot is None:  # a bare scene (tests): the sonar is wherever it is put
@@ -453,6 +453,12 @@ class _Sonar:
             del self.pings[-k:], self.commanded[-k:]
 
 
+def _rows(v, k: int) -> np.ndarray:
+    """``v`` as (k, 3) rows: one (3,) vector repeated, or (k, 3) as it is."""
+    v = np.asarray(v, dtype=float)
+    return v.reshape(k, 3) if v.size == 3 * k and v.ndim == 2 else np.repeat(v.reshape(1, 3), k, 0)
+
+
 def _merged_runs(on: Sequence[bool], max_gap: int) -> list[tuple[int, int]]:
     """(first, last) index of each run of ``on``, runs closer than ``max_gap`` merged."""
     runs: list[list[int]] = []
@@ -500,7 +506,7 @@ def _sweep(
         mark = len(on)
         for c0 in range(0, len(side), chunk):
             part = side[c0 : c0 + chunk]
-            origins = np.broadcast_to(np.asarray(origin, dtype=float), (len(part), 3))
+            origins = _rows(origin, len(part))
             pings = s.ping_line(origins, np.array([make_dir(a) for a in part]), heading)
             for i, (a, p) in enumerate(zip(part, pings)):
                 if p is None:

@@ -334,7 +334,9 @@ def ping_many(
     k = len(origins)
     if k == 0:
         return []
-    axes = np.broadcast_to(np.asarray(directions, dtype=float), (k, 3))
+    axes = np.asarray(directions, dtype=float)
+    if axes.shape != (k, 3):
+        axes = np.broadcast_to(axes, (k, 3))
     frames = beam_frames(axes, sides)
     n = beam.n_rays
     if noise:
