@@ -3,7 +3,8 @@
 Prints, in one run:
 
 * the wall time of one ``Robot.pose_sonar`` with and without the clearance check, of
-  ``Clearance.distance`` alone and of the independent ``mj_collision`` verification;
+  ``Clearance.distance`` alone and of the independent ``mj_collision`` verification, and
+  per pose of ``Robot.sonar_poses`` on a D-Scan line (as the procedures pose the sonar);
 * for catalog objects (default three, ``--all`` for the 27), a noise-free tour of all 72
   features: poses checked, refused, colliding, the deepest penetration, and the tour's
   wall time with the check on and off.
@@ -17,7 +18,9 @@ import argparse
 import math
 import time
 
-from hero_sim.robot.kinematics import Robot
+import numpy as np
+
+from hero_sim.robot.kinematics import Clearance, Robot
 from hero_sim.senses import procedures
 from hero_sim.world.catalog import CATALOG, get_object
 from hero_sim.world.scene import World
@@ -32,20 +35,26 @@ def per_call(fn, n: int = 2000) -> float:
 
 def tour(slug: str, check: bool):
     world = World(get_object(slug))
-    original = Robot.pose_sonar
+    original, close = Robot.pose_sonar, Clearance.close
     if not check:
 
         def unchecked(self, *a, **k):
             k["check"] = False
             return original(self, *a, **k)
 
+        def verify_only(self, xpos, xmat, scene, within, pairs="clearance"):
+            # No pose is found close (none is planned again), every pose taken goes
+            # through mj_collision: kinematics alone, verified.
+            return np.full(len(xpos), pairs == "contact")
+
         Robot.pose_sonar = unchecked
+        Clearance.close = verify_only
     try:
         t0 = time.perf_counter()
         result = procedures.measure_all(world, noise=False)
         return result, time.perf_counter() - t0
     finally:
-        Robot.pose_sonar = original
+        Robot.pose_sonar, Clearance.close = original, close
 
 
 def main() -> None:
@@ -66,6 +75,12 @@ def main() -> None:
         f"  Clearance.distance       {per_call(lambda: robot.clearance.distance(world.data)):7.1f}"
     )
     print(f"  contact_depth (verify)   {per_call(robot.contact_depth):7.1f}")
+    # A D-Scan line over the box: 40 poses planned, taken with the arm's error, verified.
+    xs = np.linspace(0.25, -0.25, 40)
+    line = np.c_[xs, np.zeros(40), np.full(40, 0.46)]
+    err = np.random.default_rng(0).normal(0.0, 0.00127, line.shape)
+    batch = per_call(lambda: robot.sonar_poses(line, (0, 0, -1), math.pi, line + err), 200) / 40
+    print(f"  sonar_poses, a line of 40 (planned, taken, verified) {batch:7.1f} per pose")
     slugs = (
         list(CATALOG)
         if args.all

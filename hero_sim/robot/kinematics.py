@@ -129,12 +129,15 @@ class Clearance:
         self.robot_span = (lo, hi)
         self._robot_sel = self.robot_geoms - lo
 
-    def scene_boxes(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
-        """World bounding boxes (centres, half sizes) of :attr:`scene_geoms` now."""
+    def scene_boxes(self, data: mujoco.MjData) -> tuple[np.ndarray, ...]:
+        """World bounding boxes of :attr:`scene_geoms` now: centres, half sizes, lower
+        and upper corners. They hold while the object and the world stand still (a
+        sensing procedure moves only the robot)."""
         g = self.scene_geoms
         rot = data.geom_xmat[g].reshape(-1, 3, 3)
         centre = data.geom_xpos[g] + np.einsum("nij,nj->ni", rot, self._scene_c)
-        return centre, np.einsum("nij,nj->ni", np.abs(rot), self._scene_h)
+        half = np.einsum("nij,nj->ni", np.abs(rot), self._scene_h)
+        return centre, half, centre - half, centre + half
 
     def close(self, xpos, xmat, scene, within: float, pairs: str = "clearance") -> np.ndarray:
         """For each of ``k`` robot poses, whether some robot-scene pair's bounding boxes
@@ -160,12 +163,12 @@ class Clearance:
         centre = xpos[:, sel]
         if self._robot_c_any:
             centre = centre + (rot @ self._robot_c[:, :, None])[..., 0]
-        sc, sh = scene
+        sc, sh, s_lo, s_hi = scene
         # Only scene boxes near the box around every robot geom of every pose can be
         # near one of them.
         lo = (centre - half).min(axis=(0, 1)) - within
         hi = (centre + half).max(axis=(0, 1)) + within
-        cand = np.flatnonzero(((sc + sh >= lo) & (sc - sh <= hi)).all(axis=1))
+        cand = np.flatnonzero(((s_hi >= lo) & (s_lo <= hi)).all(axis=1))
         if not len(cand):
             return np.zeros(k, dtype=bool)
         sc, sh, mask = sc[cand], sh[cand], self._masks[pairs][:, cand]
@@ -485,7 +488,9 @@ class Robot:
         qpos[a1], qpos[a2], qpos[a3] = q
         mujoco.mj_kinematics(self.model, self.data)
 
-    def sonar_poses(self, origins, directions, heading: float | None = None, targets=None):
+    def sonar_poses(
+        self, origins, directions, heading: float | None = None, targets=None, scene=None
+    ):
         """:meth:`pose_sonar` for many sonar poses at once, as a sensing procedure takes them.
 
         For each ``i``: the pose planned at ``origins[i]`` beaming along ``directions[i]``
@@ -511,6 +516,8 @@ class Robot:
             heading: base heading for (near-)vertical beams.
             targets: (k, 3) where the arm really puts the sonar; None: at the command
                 (the pose taken is the planned one).
+            scene: the scene's bounding boxes (:meth:`Clearance.scene_boxes`) when the
+                caller keeps them while the object stands still; computed by default.
 
         Returns:
             ``(ok, origin, direction, depth)``: (k,) whether each pose is possible; (k, 3)
@@ -553,7 +560,8 @@ class Robot:
             gpos[i], gmat[i] = xpos[rg], xmat[rg]
             if site:
                 origin[i], direction[i] = spos, smat[2::3]
-        scene = cl.scene_boxes(self.data)
+        if scene is None:
+            scene = cl.scene_boxes(self.data)
         near = cl.close(gpos, gmat, scene, self.margin + _SLACK_M, "clearance")
         for i in np.flatnonzero(near | ~np.array([p[0] for p in poses])):
             pose = self.pose_sonar(origins[i], dirs[i], heading)  # the full search, exact

@@ -331,6 +331,14 @@ class _Sonar:
         self.commanded: list[np.ndarray] = []
         self.hold: np.ndarray | None = None  # the arm's error while it holds one place
         self.poses = PoseStats()
+        # The object stands still while a procedure runs: the scene's bounding boxes
+        # for the pose checks (after kinematics, as every pose runs them) hold for all of it.
+        self.scene = None
+        if self.robot is not None:
+            import mujoco
+
+            mujoco.mj_kinematics(self.model, self.data)
+            self.scene = self.robot.clearance.scene_boxes(self.data)
 
     def _jitter(self) -> np.ndarray:
         return self.beam.position_jitter_in * INCH * self.rng.standard_normal(3)
@@ -406,7 +414,7 @@ class _Sonar:
             # taken with the error, from the same base placement; each pose taken is
             # checked by MuJoCo's collision pass (Robot.sonar_poses, as _pose does).
             ok, where, axis, depth = self.robot.sonar_poses(
-                origins, axes, heading, targets if moved else None
+                origins, axes, heading, targets if moved else None, self.scene
             )
             st = self.poses
             st.checked += len(origins)
