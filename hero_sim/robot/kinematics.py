@@ -164,16 +164,17 @@ class Clearance:
         if self._robot_c_any:
             centre = centre + (rot @ self._robot_c[:, :, None])[..., 0]
         sc, sh, s_lo, s_hi = scene
-        # Only scene boxes near the box around every robot geom of every pose can be
-        # near one of them.
-        lo = (centre - half).min(axis=(0, 1)) - within
-        hi = (centre + half).max(axis=(0, 1)) + within
-        cand = np.flatnonzero(((s_hi >= lo) & (s_lo <= hi)).all(axis=1))
-        if not len(cand):
-            return np.zeros(k, dtype=bool)
-        sc, sh, mask = sc[cand], sh[cand], self._masks[pairs][:, cand]
-        gap = np.abs(centre[:, :, None, :] - sc) - half[:, :, None, :] - sh
-        return ((gap < within).all(axis=3) & mask).any(axis=(1, 2))
+        # Only a scene box near the box around all of a pose's robot geoms can be near
+        # one of them: those (pose, scene geom) candidates are tested geom by geom.
+        lo = (centre - half).min(axis=1) - within
+        hi = (centre + half).max(axis=1) + within
+        pose, geom = np.nonzero(((s_hi >= lo[:, None, :]) & (s_lo <= hi[:, None, :])).all(axis=2))
+        out = np.zeros(k, dtype=bool)
+        if len(pose):
+            gap = np.abs(centre[pose] - sc[geom, None]) - half[pose] - sh[geom, None]
+            hit = ((gap < within).all(axis=2) & self._masks[pairs].T[geom]).any(axis=1)
+            out[pose[hit]] = True
+        return out
 
     def distance(self, data: mujoco.MjData, within: float = POSE_MARGIN_M) -> float:
         """The smallest robot-to-scene distance (m) after the last kinematics, capped at
