@@ -454,10 +454,10 @@ def _embree_cast(c, model, data, origin, dirs, geomgroup, flg_static, bodyexclud
     prim = built.scene.run(o32, dirs.astype(np.float32))
     # Distance and normal in double precision from the plane of the triangle hit (the
     # dummy row -1 of a miss has a zero normal, so cos = 0 there).
-    plane = built.plane[prim]
+    plane = built.plane.take(prim, axis=0)
     normal = plane[:, :3]
     cos = np.einsum("ij,ij->i", normal, dirs)
-    geomid = built.tri_geom[prim]
+    geomid = built.tri_geom.take(prim)
     hit = prim >= 0
     dist = np.full(n, -1.0)
     # plane . (-origin, -1) = offset - normal . origin

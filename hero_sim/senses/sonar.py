@@ -161,7 +161,13 @@ def beam_frame(direction, side=None) -> np.ndarray:
     """
     # Plain float arithmetic: this runs once per ping and numpy's per-call overhead
     # would dominate a 3-vector.
-    zx, zy, zz = float(direction[0]), float(direction[1]), float(direction[2])
+    side = None if side is None else (float(side[0]), float(side[1]), float(side[2]))
+    row = _frame(float(direction[0]), float(direction[1]), float(direction[2]), side)
+    return np.array(row).reshape(3, 3)
+
+
+def _frame(zx: float, zy: float, zz: float, side) -> tuple[float, ...]:
+    """:func:`beam_frame`'s matrix, row by row, from floats."""
     n = math.sqrt(zx * zx + zy * zy + zz * zz)
     zx, zy, zz = zx / n, zy / n, zz / n
     if side is None:
@@ -169,46 +175,34 @@ def beam_frame(direction, side=None) -> np.ndarray:
         if sx * sx + sy * sy < 1e-18:
             sx, sy, sz = 1.0, 0.0, 0.0
     else:
-        sx, sy, sz = float(side[0]), float(side[1]), float(side[2])
+        sx, sy, sz = side
     dot = sx * zx + sy * zy + sz * zz
     sx, sy, sz = sx - dot * zx, sy - dot * zy, sz - dot * zz
     n = math.sqrt(sx * sx + sy * sy + sz * sz)
     sx, sy, sz = sx / n, sy / n, sz / n
     yx, yy, yz = zy * sz - zz * sy, zz * sx - zx * sz, zx * sy - zy * sx
-    return np.array([[sx, yx, zx], [sy, yy, zy], [sz, yz, zz]])
+    return (sx, yx, zx, sy, yy, zy, sz, yz, zz)
 
 
 def beam_frames(directions, sides=None) -> np.ndarray:
-    """:func:`beam_frame` for ``k`` beams at once: (k, 3, 3), the same arithmetic in the
-    same order elementwise (so the same bits).
+    """:func:`beam_frame` for ``k`` beams at once: (k, 3, 3), the same arithmetic (so the
+    same bits).
 
     Args:
         directions: (k, 3) beam axes.
-        sides: None, or (k, 3) vectors fixing each pattern's roll.
+        sides: None, one (3,) vector, or (k, 3) vectors fixing each pattern's roll.
     """
-    z = np.asarray(directions, dtype=float).reshape(-1, 3)
-    zx, zy, zz = z[:, 0], z[:, 1], z[:, 2]
-    n = np.sqrt(zx * zx + zy * zy + zz * zz)
-    zx, zy, zz = zx / n, zy / n, zz / n
+    z = np.asarray(directions, dtype=float).reshape(-1, 3).tolist()
     if sides is None:
-        sx, sy, sz = -zy, zx.copy(), np.zeros(len(z))  # up x z
-        vertical = sx * sx + sy * sy < 1e-18
-        if vertical.any():
-            sx[vertical], sy[vertical] = 1.0, 0.0
+        rows = [_frame(a, b, c, None) for a, b, c in z]
     else:
-        side = np.broadcast_to(np.asarray(sides, dtype=float), z.shape)
-        sx, sy, sz = side[:, 0], side[:, 1], side[:, 2]
-    dot = sx * zx + sy * zy + sz * zz
-    sx, sy, sz = sx - dot * zx, sy - dot * zy, sz - dot * zz
-    n = np.sqrt(sx * sx + sy * sy + sz * sz)
-    sx, sy, sz = sx / n, sy / n, sz / n
-    out = np.empty((len(z), 3, 3))
-    out[:, 0, 0], out[:, 1, 0], out[:, 2, 0] = sx, sy, sz
-    out[:, 0, 1] = zy * sz - zz * sy
-    out[:, 1, 1] = zz * sx - zx * sz
-    out[:, 2, 1] = zx * sy - zy * sx
-    out[:, 0, 2], out[:, 1, 2], out[:, 2, 2] = zx, zy, zz
-    return out
+        side = np.asarray(sides, dtype=float)
+        if side.ndim == 1:
+            one = tuple(side.tolist())
+            rows = [_frame(a, b, c, one) for a, b, c in z]
+        else:
+            rows = [_frame(a, b, c, tuple(v)) for (a, b, c), v in zip(z, side.tolist())]
+    return np.array(rows).reshape(-1, 3, 3)
 
 
 class _Cache:
@@ -338,12 +332,15 @@ def ping_many(
     if axes.shape != (k, 3):
         axes = np.broadcast_to(axes, (k, 3))
     frames = beam_frames(axes, sides)
-    n = beam.n_rays
+    n = len(cache.frac)
     if noise:
         half = np.maximum(0.5, beam.half_angle_deg + beam.edge_jitter_deg * rng.standard_normal(k))
         t = np.radians(half)[:, None] * cache.frac  # (k, n)
         st = np.sin(t)
-        local = np.stack([st * cache.cphi, st * cache.sphi, np.cos(t)], axis=-1)
+        local = np.empty((k, n, 3))
+        np.multiply(st, cache.cphi, out=local[:, :, 0])
+        np.multiply(st, cache.sphi, out=local[:, :, 1])
+        np.cos(t, out=local[:, :, 2])
     else:
         local = np.broadcast_to(cache.nominal, (k, n, 3))
     dirs = _rotate(local, frames)  # each ping's local @ frame.T
