@@ -164,6 +164,22 @@ def test_sonar_poses_are_the_one_at_a_time_poses(box_world, seed):
         assert depth[i] == want[i][3]
 
 
+def test_sonar_poses_of_vertical_beams_without_a_heading_follow_the_base(box_world):
+    """Straight down with no heading, the base keeps facing where it stands: the poses
+    depend on each other, and the batch takes them in order, as one at a time."""
+    robot = box_world.robot
+    box_world.place_object()
+    origins = np.c_[np.linspace(0.45, 0.25, 6), np.linspace(-0.2, 0.2, 6), np.full(6, 0.5)]
+    down = np.tile((0.0, 0.0, -1.0), (6, 1))
+    robot.set_base_pose(1.0, 0.0, 0.0)
+    ok, origin, direction, depth = robot.sonar_poses(origins, down)
+    robot.set_base_pose(1.0, 0.0, 0.0)
+    want = _one_at_a_time(robot, origins, down, None, None)
+    assert ok.tolist() == [w[0] for w in want]
+    for i in range(6):
+        assert np.array_equal(origin[i], want[i][1]) and depth[i] == want[i][3]
+
+
 def test_sonar_poses_check_contact_of_the_pose_taken(box_world):
     """A pose planned clear of the box but taken with a large arm error inside it: the
     batch's collision pass finds the contact, as the one-at-a-time check does."""
