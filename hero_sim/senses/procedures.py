@@ -331,6 +331,14 @@ class _Sonar:
         self.commanded: list[np.ndarray] = []
         self.hold: np.ndarray | None = None  # the arm's error while it holds one place
         self.poses = PoseStats()
+        # The object stands still while a procedure runs: the scene's bounding boxes
+        # for the pose checks (after kinematics, as every pose runs them) hold for all of it.
+        self.scene = None
+        if self.robot is not None:
+            import mujoco
+
+            mujoco.mj_kinematics(self.model, self.data)
+            self.scene = self.robot.clearance.scene_boxes(self.data)
 
     def _jitter(self) -> np.ndarray:
         return self.beam.position_jitter_in * INCH * self.rng.standard_normal(3)
@@ -395,20 +403,32 @@ class _Sonar:
         elif self.noise and self.beam.position_jitter_in > 0:
             scale = self.beam.position_jitter_in * INCH
             targets = origins + scale * self.rng.standard_normal(origins.shape)
-        axes = np.broadcast_to(np.asarray(direction, dtype=float), origins.shape)
+        axes = _rows(direction, len(origins))
         moved = targets is not origins  # the arm's error moves each pose from its command
-        posed, before = [], []
-        for o, t, a in zip(origins, targets, axes):
-            before.append(dataclasses.replace(self.poses))
-            posed.append(self._pose(o, t if moved else o, a, heading))
-        taken = [i for i, q in enumerate(posed) if q is not None]
+        start = dataclasses.replace(self.poses)
+        if self.robot is None:  # a bare scene (tests): the sonar is wherever it is put
+            ok = np.ones(len(origins), dtype=bool)
+            where, axis, depth = targets, axes, np.zeros(len(origins))
+        else:
+            # Planned as commanded (the margin absorbs the arm's tracking error), then
+            # taken with the error, from the same base placement; each pose taken is
+            # checked by MuJoCo's collision pass (Robot.sonar_poses, as _pose does).
+            ok, where, axis, depth = self.robot.sonar_poses(
+                origins, axes, heading, targets if moved else None, self.scene
+            )
+            st = self.poses
+            st.checked += len(origins)
+            st.refused += int(np.count_nonzero(~ok))
+            st.colliding += int(np.count_nonzero(depth > 0.0))
+            st.max_penetration_m = max(st.max_penetration_m, float(depth.max(initial=0.0)))
+        taken = np.flatnonzero(ok)
         out: list[Ping | None] = [None] * len(origins)
-        if taken:
+        if len(taken):
             cast = sonar.ping_many(
                 self.model,
                 self.data,
-                np.array([posed[i][0] for i in taken]),
-                np.array([posed[i][1] for i in taken]),
+                where[taken],
+                axis[taken],
                 self.rng,
                 self.noise,
                 beam=self.beam,
@@ -418,7 +438,7 @@ class _Sonar:
                 out[i] = p
                 self.pings.append(p)
                 self.commanded.append(origins[i])
-        self._line = (out, before)
+        self._line = (out, start, ok, depth)
         return out
 
     def discard(self, unused: Sequence[Ping | None]) -> None:
@@ -426,12 +446,25 @@ class _Sonar:
         first of ``unused`` on: cast ahead of a sweep's end, never taken."""
         if not len(unused):
             return
-        out, before = self._line
+        out, start, ok, depth = self._line
         first = len(out) - len(unused)
-        self.poses = before[first]
+        if self.robot is not None:  # the pose checks of the pings kept
+            start.checked += first
+            start.refused += int(np.count_nonzero(~ok[:first]))
+            start.colliding += int(np.count_nonzero(depth[:first] > 0.0))
+            start.max_penetration_m = max(
+                start.max_penetration_m, float(depth[:first].max(initial=0.0))
+            )
+        self.poses = start
         k = sum(p is not None for p in unused)
         if k:
             del self.pings[-k:], self.commanded[-k:]
+
+
+def _rows(v, k: int) -> np.ndarray:
+    """``v`` as (k, 3) rows: one (3,) vector repeated, or (k, 3) as it is."""
+    v = np.asarray(v, dtype=float)
+    return v.reshape(k, 3) if v.size == 3 * k and v.ndim == 2 else np.repeat(v.reshape(1, 3), k, 0)
 
 
 def _merged_runs(on: Sequence[bool], max_gap: int) -> list[tuple[int, int]]:
@@ -481,7 +514,7 @@ def _sweep(
         mark = len(on)
         for c0 in range(0, len(side), chunk):
             part = side[c0 : c0 + chunk]
-            origins = np.broadcast_to(np.asarray(origin, dtype=float), (len(part), 3))
+            origins = _rows(origin, len(part))
             pings = s.ping_line(origins, np.array([make_dir(a) for a in part]), heading)
             for i, (a, p) in enumerate(zip(part, pings)):
                 if p is None:

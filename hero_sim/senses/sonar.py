@@ -161,7 +161,13 @@ def beam_frame(direction, side=None) -> np.ndarray:
     """
     # Plain float arithmetic: this runs once per ping and numpy's per-call overhead
     # would dominate a 3-vector.
-    zx, zy, zz = float(direction[0]), float(direction[1]), float(direction[2])
+    side = None if side is None else (float(side[0]), float(side[1]), float(side[2]))
+    row = _frame(float(direction[0]), float(direction[1]), float(direction[2]), side)
+    return np.array(row).reshape(3, 3)
+
+
+def _frame(zx: float, zy: float, zz: float, side) -> tuple[float, ...]:
+    """:func:`beam_frame`'s matrix, row by row, from floats."""
     n = math.sqrt(zx * zx + zy * zy + zz * zz)
     zx, zy, zz = zx / n, zy / n, zz / n
     if side is None:
@@ -169,13 +175,34 @@ def beam_frame(direction, side=None) -> np.ndarray:
         if sx * sx + sy * sy < 1e-18:
             sx, sy, sz = 1.0, 0.0, 0.0
     else:
-        sx, sy, sz = float(side[0]), float(side[1]), float(side[2])
+        sx, sy, sz = side
     dot = sx * zx + sy * zy + sz * zz
     sx, sy, sz = sx - dot * zx, sy - dot * zy, sz - dot * zz
     n = math.sqrt(sx * sx + sy * sy + sz * sz)
     sx, sy, sz = sx / n, sy / n, sz / n
     yx, yy, yz = zy * sz - zz * sy, zz * sx - zx * sz, zx * sy - zy * sx
-    return np.array([[sx, yx, zx], [sy, yy, zy], [sz, yz, zz]])
+    return (sx, yx, zx, sy, yy, zy, sz, yz, zz)
+
+
+def beam_frames(directions, sides=None) -> np.ndarray:
+    """:func:`beam_frame` for ``k`` beams at once: (k, 3, 3), the same arithmetic (so the
+    same bits).
+
+    Args:
+        directions: (k, 3) beam axes.
+        sides: None, one (3,) vector, or (k, 3) vectors fixing each pattern's roll.
+    """
+    z = np.asarray(directions, dtype=float).reshape(-1, 3).tolist()
+    if sides is None:
+        rows = [_frame(a, b, c, None) for a, b, c in z]
+    else:
+        side = np.asarray(sides, dtype=float)
+        if side.ndim == 1:
+            one = tuple(side.tolist())
+            rows = [_frame(a, b, c, one) for a, b, c in z]
+        else:
+            rows = [_frame(a, b, c, tuple(v)) for (a, b, c), v in zip(z, side.tolist())]
+    return np.array(rows).reshape(-1, 3, 3)
 
 
 class _Cache:
@@ -301,20 +328,22 @@ def ping_many(
     k = len(origins)
     if k == 0:
         return []
-    axes = np.broadcast_to(np.asarray(directions, dtype=float), (k, 3))
-    side_rows = None if sides is None else np.broadcast_to(np.asarray(sides, float), (k, 3))
-    frames = np.stack(
-        [beam_frame(axes[i], None if side_rows is None else side_rows[i]) for i in range(k)]
-    )
-    n = beam.n_rays
+    axes = np.asarray(directions, dtype=float)
+    if axes.shape != (k, 3):
+        axes = np.broadcast_to(axes, (k, 3))
+    frames = beam_frames(axes, sides)
+    n = len(cache.frac)
     if noise:
         half = np.maximum(0.5, beam.half_angle_deg + beam.edge_jitter_deg * rng.standard_normal(k))
         t = np.radians(half)[:, None] * cache.frac  # (k, n)
         st = np.sin(t)
-        local = np.stack([st * cache.cphi, st * cache.sphi, np.cos(t)], axis=-1)
+        local = np.empty((k, n, 3))
+        np.multiply(st, cache.cphi, out=local[:, :, 0])
+        np.multiply(st, cache.sphi, out=local[:, :, 1])
+        np.cos(t, out=local[:, :, 2])
     else:
         local = np.broadcast_to(cache.nominal, (k, n, 3))
-    dirs = np.einsum("knj,kij->kni", local, frames)  # each ping's local @ frame.T
+    dirs = _rotate(local, frames)  # each ping's local @ frame.T
     hits = raycast.cast_rays(
         model,
         data,
@@ -328,19 +357,49 @@ def ping_many(
     )
     dist = hits.dist.reshape(k, n)
     echo = (dist >= beam.min_range_in * INCH) & (np.abs(hits.cos.reshape(k, n)) >= cache.cos_cut)
-    heard = echo.any(axis=1)
+    heard = echo.any(axis=1).tolist()
     nearest = np.argmin(np.where(echo, dist, np.inf), axis=1)
-    geoms = hits.geom.reshape(k, n)
+    rows = np.arange(k)
+    ranges = dist[rows, nearest].tolist()
+    geoms = hits.geom.reshape(k, n)[rows, nearest].tolist()
+    beams = frames[:, :, 2].copy()
+    frac, const = beam.range_noise_frac, beam.range_noise_in * INCH
     out = []
     for i in range(k):
         rng_m: float | None = None
         geom = -1
         if heard[i] and not (noise and rng.random() < beam.dropout):
-            j = int(nearest[i])
-            rng_m = float(dist[i, j])
-            geom = int(geoms[i, j])
+            rng_m = ranges[i]
+            geom = geoms[i]
             if noise:
-                sigma = beam.range_noise_frac * rng_m + beam.range_noise_in * INCH
+                sigma = frac * rng_m + const
                 rng_m = max(0.0, rng_m + sigma * float(rng.standard_normal()))
-        out.append(Ping(origins[i], frames[i, :, 2].copy(), rng_m, dirs[i], dist[i], echo[i], geom))
+        out.append(_ping(origins[i], beams[i], rng_m, dirs[i], dist[i], echo[i], geom))
     return out
+
+
+def _rotate(local: np.ndarray, frames: np.ndarray) -> np.ndarray:
+    """``einsum("knj,kij->kni", local, frames)``, the same sums in the same order
+    (``(j0 + j2) + j1``, as numpy's einsum adds three terms; bit for bit, tested) at half
+    its cost."""
+    out = (
+        local[:, :, None, 0] * frames[:, None, :, 0] + local[:, :, None, 2] * frames[:, None, :, 2]
+    )
+    out += local[:, :, None, 1] * frames[:, None, :, 1]
+    return out
+
+
+def _ping(origin, direction, range_m, directions, distances, echoes, geom) -> Ping:
+    """A :class:`Ping`, built without the frozen dataclass's per-field checks (a scan
+    line makes many)."""
+    p = object.__new__(Ping)
+    p.__dict__.update(
+        origin=origin,
+        direction=direction,
+        range=range_m,
+        directions=directions,
+        distances=distances,
+        echoes=echoes,
+        geom=geom,
+    )
+    return p

@@ -163,3 +163,25 @@ def test_ping_many_casts_what_single_pings_cast(box_world, engine):
         for _ in range(2)
     )
     assert a == b and any(r is not None for r in a)
+
+
+def test_beam_frames_are_beam_frame_bit_for_bit():
+    rng = np.random.default_rng(0)
+    axes = rng.normal(size=(500, 3))
+    axes[:20, :2] = 0.0  # vertical beams
+    axes[20:40, :2] *= 1e-10
+    for sides in (None, rng.normal(size=(500, 3))):
+        frames = sonar.beam_frames(axes, sides)
+        one = [sonar.beam_frame(axes[i], None if sides is None else sides[i]) for i in range(500)]
+        assert np.array_equal(frames, np.stack(one))
+
+
+def test_rotating_a_line_of_cones_is_einsum_bit_for_bit():
+    """ping_many's rotation of each ping's cone into its frame adds the three terms in
+    numpy einsum's order: the same directions, so the same rays, as before it."""
+    rng = np.random.default_rng(1)
+    for k in (1, 10, 57):
+        frames = rng.normal(size=(k, 3, 3))
+        for local in (rng.normal(size=(k, 81, 3)), np.broadcast_to(sonar.BEAM.cone(), (k, 81, 3))):
+            want = np.einsum("knj,kij->kni", local, frames)
+            assert np.array_equal(sonar._rotate(local, frames), want)
