@@ -1,0 +1,42 @@
+"""The scenario files the docs run (docs/scenarios/*.toml) load, and the expanded
+variants differ from the bundled `expanded` only where their comments say."""
+
+import dataclasses
+from pathlib import Path
+
+import pytest
+
+from hero_sim.scenarios import load_scenario
+
+DOCS = Path(__file__).resolve().parents[3] / "docs" / "scenarios"
+FILES = sorted(DOCS.glob("*.toml"))
+
+
+def test_the_docs_have_scenario_files():
+    assert len(FILES) >= 5
+
+
+@pytest.mark.parametrize("path", FILES, ids=lambda p: p.name)
+def test_doc_scenario_loads(path):
+    scenario = load_scenario(str(path))
+    assert scenario.name == path.stem and scenario.description
+
+
+@pytest.mark.parametrize(
+    "name, differs",
+    [
+        ("expanded_lookahead", {"learners", "params"}),
+        ("expanded_error_cost", {"params"}),
+    ],
+)
+def test_expanded_variants_run_expanded_as_bundled(name, differs):
+    """Same seed, orders, placements and noise as `cshero run expanded`: the comparison
+    in docs/results.md is run by run."""
+    variant = load_scenario(str(DOCS / f"{name}.toml"))
+    bundled = load_scenario("expanded")
+    changed = {
+        f.name
+        for f in dataclasses.fields(bundled)
+        if getattr(variant, f.name) != getattr(bundled, f.name)
+    }
+    assert changed == differs | {"name", "source", "description"}
