@@ -13,7 +13,8 @@ JSON (and a PNG plot when matplotlib is installed):
 * cost per training episode over time (seconds, without error costs), in blocks;
 * first-attempt success on the test set;
 * the total cost including error costs (minus the env's return);
-* throughput: env steps per second on one core, with physics.
+* throughput: env steps per second on one core, with physics: per wall second and per
+  second of the process's CPU time (which other jobs on the machine do not inflate).
 
 ``--replay`` runs CS-ID3 through the env on the replayed stream of the scenario's first
 run (order 0, start 0; training until convergence, then the test pass) and prints its
@@ -57,7 +58,7 @@ def bench_agent(name: str, scenario, episodes: int, seed: int, error_cost: float
     env = gym.make(ENV_ID, scenario=scenario, error_cost=error_cost, debrief=name != "random")
     agent = make_agent(name, env, seed)
     costs, returns, steps = [], [], 0
-    start = time.perf_counter()
+    start, cpu0 = time.perf_counter(), time.process_time()
     for i in range(episodes):
         ep = agent.run_episode(env, seed=seed + i)
         costs.append(ep.cost)
@@ -77,6 +78,7 @@ def bench_agent(name: str, scenario, episodes: int, seed: int, error_cost: float
         returns.append(ep.reward)
         steps += ep.steps
     wall = time.perf_counter() - start
+    cpu = time.process_time() - cpu0
     return {
         "agent": name,
         "training_costs": costs,
@@ -87,6 +89,8 @@ def bench_agent(name: str, scenario, episodes: int, seed: int, error_cost: float
         "steps": steps,
         "wall_seconds": wall,
         "steps_per_second": steps / wall if wall else None,
+        "cpu_seconds": cpu,
+        "steps_per_cpu_second": steps / cpu if cpu else None,
     }
 
 
@@ -149,7 +153,7 @@ def main() -> None:
     )
     head = (
         f"{'agent':8} {'cost/episode, blocks of 10':40} {'test 1st':>8} "
-        f"{'total+errors':>12} {'steps/s':>8}"
+        f"{'total+errors':>12} {'steps/s':>8} {'/CPU s':>8}"
     )
     print(head)
     print("-" * len(head))
@@ -159,7 +163,8 @@ def main() -> None:
         curve = " ".join(f"{c:.0f}" for c in blocks(r["training_costs"]))
         print(
             f"{name:8} {curve:40} {r['test_first_attempt_success']:>4}/{r['test_count']:<3} "
-            f"{r['total_cost_with_errors']:>12.0f} {r['steps_per_second']:>8.1f}"
+            f"{r['total_cost_with_errors']:>12.0f} {r['steps_per_second']:>8.1f} "
+            f"{r['steps_per_cpu_second']:>8.1f}"
         )
     doc = {
         "scenario": scenario.name,

@@ -9,7 +9,8 @@ For a few representative attempts it prints, in the same run and on the same mod
   ``mujoco.rollout`` doing the same in C;
 * the controller's rate as a percentage of the bare loop's (target: at least 50 %).
 
-It prints the median wall time of one attempt (target: at most 0.2 s). Then it times the
+It prints the median wall time of one attempt (target: at most 0.2 s), and its CPU time
+(which other jobs on the machine do not inflate). Then it times the
 unperturbed grasp matrix (27 objects x 5 procedures x 4 approaches, plus overhead vision
 per object) and prints the mean wall time per attempt. The perturbed matrix's time is
 ``cshero grasp-matrix --objects all --trials 10 --workers 2``'s own summary (target: at
@@ -96,18 +97,19 @@ def bench_cases(repeat: int) -> None:
         f"{'steps':>6s} {'ctrl st/s':>10s} {'bare st/s':>10s} {'rollout':>9s} {'ctrl/bare':>9s}"
     )
     ratios = []
-    medians = []
+    medians, cpu_medians = [], []
     for slug, proc, theta in CASES:
         world = referee.world(slug)
         sighting = referee.sighting(slug)
         world.place_object()
         grasping.run_grasp(world, proc, theta, sighting)  # warm-up (caches, CPU clocks)
-        walls = []
+        walls, cpus = [], []
         for _ in range(repeat):
             world.place_object()
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             outcome = grasping.run_grasp(world, proc, theta, sighting)
             walls.append(time.perf_counter() - t)
+            cpus.append(time.process_time() - c)
         wall = min(walls)
         scans = []
         for _ in range(repeat):
@@ -117,6 +119,7 @@ def bench_cases(repeat: int) -> None:
             scans.append(time.perf_counter() - t)
         scan = min(scans)
         medians.append(statistics.median(walls))
+        cpu_medians.append(statistics.median(cpus))
         ctrl_rate = outcome.steps / (wall - scan)
         log, again, final_ctrl = record_controls(world, proc, theta, sighting)
         loop_rate, roll_rate, final_bare = bare_replay(world, log, repeat)
@@ -136,7 +139,9 @@ def bench_cases(repeat: int) -> None:
     )
     print(
         f"one grasp attempt, median wall time over the cases: "
-        f"{statistics.median(medians):.3f} s (target <= 0.2 s)"
+        f"{statistics.median(medians):.3f} s (target <= 0.2 s); CPU time "
+        f"{statistics.median(cpu_medians):.3f} s; mean over the cases "
+        f"{statistics.mean(medians):.3f} s wall, {statistics.mean(cpu_medians):.3f} s CPU"
     )
     print(
         "(wall: the whole attempt, best of the repeats; scan: its wrist-sonar centring and "

@@ -85,6 +85,10 @@ TOUCH_N = 0.05  # a finger touch sensor above this reads contact
 CLOSE_SPEED = 0.07  # m/s per finger: the fingers' closing speed
 CLOSE_PAST = -0.01  # m: the closing command ends this far past fully closed
 CONTROL_STEPS = 5  # physics steps per controller update (10 ms at 2 ms)
+STILL_SPEED = 1e-3  # m/s or rad/s: every joint slower than this is still (a settle ends)
+STALL_SPEED = 2e-3  # m/s: fingers slower than this, at the force limit, have stalled
+STALL_UPDATES = 3  # ... for this many controller updates in a row (30 ms)
+CLOSED_OPENING = 5e-4  # m per finger: fingers this nearly closed have closed on nothing
 FRAME_UPDATES = 5  # controller updates between frames handed to on_frame (50 ms)
 
 # Phase durations (s of simulated time).
@@ -578,6 +582,11 @@ class _Run:
         self.contacts = _contacts_for(world)
         self.steps = 0
         self.updates = 0
+        self._ik_point = self._cmd_point = None  # the goal last solved and commanded
+        self._ik_q = np.zeros(5)
+        self._cmd_extra = 0.0
+        self._finger_v = [int(self.m.joint(n).dofadr[0]) for n in ("finger_left", "finger_right")]
+        self.pushed = False  # the approach stopped because the object was pushed
         self.depth = 0.0
         self.max_force = 0.0
         qa = int(self.m.joint("object_free").qposadr[0])
@@ -590,9 +599,16 @@ class _Run:
         for k in range(n_updates):
             if target is not None:
                 point, extra = target(k + 1)
-                q, _ = self.robot.arm_ik(point, self.plan.pitch, self.plan.roll, base=self.believed)
-                q[0] += extra
-                self.robot.command_arm(np.asarray(q) + self.offsets)
+                if point is not self._ik_point:  # a held goal is solved once
+                    q, _ = self.robot.arm_ik(
+                        point, self.plan.pitch, self.plan.roll, base=self.believed
+                    )
+                    self._ik_point, self._ik_q = point, np.asarray(q) + self.offsets
+                if extra or point is not self._cmd_point or self._cmd_extra:
+                    q = self._ik_q.copy()
+                    q[0] += extra
+                    self.robot.command_arm(q)
+                    self._cmd_point, self._cmd_extra = point, extra
             mujoco.mj_step(self.m, self.d, nstep=CONTROL_STEPS)
             self.updates += 1
             if self.on_frame is not None and self.updates % FRAME_UPDATES == 0:
@@ -616,15 +632,51 @@ class _Run:
         """
         n = self.updates_for(seconds)
         self.contacts.touched = False
+        self.pushed = False
         for k in range(1, n + 1):
             goal = a + (b - a) * _smooth(k / n)
             self.step(1, lambda _k, g=goal: (g, 0.0))
             if self.contacts.robot_push(self.m, self.d) > BLOCK_N:
                 # Hold the joints where they are (the set points the arm had reached).
-                self.robot.command_arm(self.robot.arm_qpos)
-                self.step(self.updates_for(T_SETTLE))
+                self.hold_here()
+                self.settle(None, T_SETTLE)
                 return True
+            if self.contacts.touched and self.past_push_limit():
+                # Pushed before the fingers closed: the verdict is settled, stop here.
+                self.hold_here()
+                self.pushed = True
+                return False
         return False
+
+    def hold_here(self) -> None:
+        """Hold the arm joints where they are (the set points the arm had reached)."""
+        self.robot.command_arm(self.robot.arm_qpos)
+        self._cmd_point = None
+
+    def past_push_limit(self) -> bool:
+        """The object has moved more than :data:`PUSH_MM` or tilted more than
+        :data:`PUSH_DEG` from where it lay."""
+        return self.moved() * 1000.0 > PUSH_MM or self.tilt() > PUSH_DEG
+
+    def settle(self, goal, seconds: float) -> None:
+        """Hold ``goal`` (or the arm's set points, for None) for at most ``seconds``,
+        stopping as soon as every joint (the object's too) moves slower than
+        :data:`STILL_SPEED`: waiting longer would change nothing."""
+        target = None if goal is None else (lambda _k: (goal, 0.0))
+        for k in range(self.updates_for(seconds)):
+            self.step(1, target)
+            if k >= 1 and float(np.abs(self.d.qvel).max()) < STILL_SPEED:
+                return
+
+    def stalled(self, act: int, limit: float) -> bool:
+        """The gripper motor is at its force limit with the fingers (nearly) stopped, or
+        the fingers are fully closed and stopped: closing further changes nothing."""
+        speed = float(np.abs(self.d.qvel[self._finger_v]).max())
+        if speed > STALL_SPEED:
+            return False
+        if self.robot.gripper_opening < CLOSED_OPENING:
+            return True
+        return abs(float(self.d.actuator_force[act])) >= limit * (1.0 - 1e-6)
 
     def look(self):
         """(left finger, right finger, robot touches object, left sensor, right sensor)."""
@@ -801,12 +853,12 @@ def run_grasp(
             perceived=perceived,
         )
 
-    run.step(run.updates_for(T_SETTLE), lambda k: (plan.start, 0.0))
+    run.settle(plan.start, T_SETTLE)
     if plan.via is not None:
         run.move(plan.start, plan.via, T_TRAVEL)
     blocked = run.approach(plan.via if plan.via is not None else plan.start, plan.grasp, T_APPROACH)
-    if not blocked:
-        run.step(run.updates_for(T_SETTLE), lambda k: (plan.grasp, 0.0))
+    if not blocked and not run.pushed:
+        run.settle(plan.grasp, T_SETTLE)
     seen = run.look()
     pushed = (run.moved() * 1000.0, run.tilt())
     touched = run.contacts.touched or seen[2]
@@ -829,13 +881,22 @@ def run_grasp(
             look=seen,
         )
 
-    # Close at a finite speed to past closed; the force limit sets the squeeze.
+    # Close at a finite speed to past closed; the force limit sets the squeeze. Like a
+    # current-limited gripper motor, the closing ends once the fingers stall (at the force
+    # limit, or fully closed): the command then jumps to its end, which keeps the servo
+    # saturated, so the squeeze is the same as if the ramp had run on.
     n_close = run.updates_for((plan.opening - CLOSE_PAST) / CLOSE_SPEED)
+    limit = 2.0 * grip
+    still = 0
     for k in range(n_close):
         d.ctrl[act] = plan.opening + (CLOSE_PAST - plan.opening) * (k + 1) / n_close
         run.step(1, lambda _k: (plan.grasp, 0.0))
         if k % 10 == 9:
             run.look()
+        still = still + 1 if run.stalled(act, limit) else 0
+        if still >= STALL_UPDATES:
+            d.ctrl[act] = CLOSE_PAST
+            break
     run.step(run.updates_for(T_SQUEEZE), lambda k: (plan.grasp, 0.0))
     seen = run.look()
     force = run.squeeze()
