@@ -2,8 +2,9 @@
 
 For a few representative attempts it prints, in the same run and on the same model:
 
-* the wall time of the attempt, the part of it spent on the wrist-sonar height scan, and
-  the physics steps per second of the rest (set-up plus the controller loop);
+* the wall time of the attempt, the part of it spent on the wrist-sonar scans (timed in
+  the attempt itself), and the physics steps per second of the rest (set-up plus the
+  controller loop);
 * the steps per second of a bare Python ``mj_step`` loop that replays the very same
   controls from the very same start state (so the contacts are the same), and of
   ``mujoco.rollout`` doing the same in C;
@@ -22,6 +23,7 @@ Usage: ``python tools/bench_grasp.py [--skip-matrix] [--repeat N]``
 from __future__ import annotations
 
 import argparse
+import contextlib
 import statistics
 import time
 
@@ -90,6 +92,35 @@ def bare_replay(world, log, repeat):
     return best_loop, best_roll, final
 
 
+SCANS = ("look_height", "centre_on_object", "sonar_profile")
+
+
+@contextlib.contextmanager
+def timed_scans():
+    """Time the attempt's wrist-sonar scans (first look, centring, height profile) as it
+    runs them: yields a one-element list that holds their wall seconds afterwards."""
+    total = [0.0]
+    saved = {name: getattr(grasping, name) for name in SCANS}
+
+    def timed(fn):
+        def call(*args, **kwargs):
+            t = time.perf_counter()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                total[0] += time.perf_counter() - t
+
+        return call
+
+    for name, fn in saved.items():
+        setattr(grasping, name, timed(fn))
+    try:
+        yield total
+    finally:
+        for name, fn in saved.items():
+            setattr(grasping, name, fn)
+
+
 def bench_cases(repeat: int) -> None:
     referee = Referee()
     print(
@@ -103,21 +134,17 @@ def bench_cases(repeat: int) -> None:
         sighting = referee.sighting(slug)
         world.place_object()
         grasping.run_grasp(world, proc, theta, sighting)  # warm-up (caches, CPU clocks)
-        walls, cpus = [], []
+        walls, cpus, scans = [], [], []
         for _ in range(repeat):
             world.place_object()
-            t, c = time.perf_counter(), time.process_time()
-            outcome = grasping.run_grasp(world, proc, theta, sighting)
-            walls.append(time.perf_counter() - t)
-            cpus.append(time.process_time() - c)
-        wall = min(walls)
-        scans = []
-        for _ in range(repeat):
-            t = time.perf_counter()
-            view, _ = grasping.centre_on_object(world, sighting, theta, None, None)
-            grasping.sonar_profile(world, view, theta)
-            scans.append(time.perf_counter() - t)
-        scan = min(scans)
+            with timed_scans() as scan_time:
+                t, c = time.perf_counter(), time.process_time()
+                outcome = grasping.run_grasp(world, proc, theta, sighting)
+                walls.append(time.perf_counter() - t)
+                cpus.append(time.process_time() - c)
+            scans.append(scan_time[0])
+        best = min(range(repeat), key=lambda i: walls[i])
+        wall, scan = walls[best], scans[best]
         medians.append(statistics.median(walls))
         cpu_medians.append(statistics.median(cpus))
         ctrl_rate = outcome.steps / (wall - scan)
@@ -144,9 +171,9 @@ def bench_cases(repeat: int) -> None:
         f"{statistics.mean(medians):.3f} s wall, {statistics.mean(cpu_medians):.3f} s CPU"
     )
     print(
-        "(wall: the whole attempt, best of the repeats; scan: its wrist-sonar centring and "
-        "height scans; ctrl st/s: physics steps per second of the rest, i.e. set-up plus "
-        "the controller loop)"
+        "(wall: the whole attempt, best of the repeats; scan: its wrist-sonar first look, "
+        "centring and height scans, timed in that attempt; ctrl st/s: physics steps per "
+        "second of the rest, i.e. set-up plus the controller loop)"
     )
 
 

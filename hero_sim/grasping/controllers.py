@@ -16,7 +16,10 @@ Every procedure runs the same script with different hand poses:
    something harder than :data:`BLOCK_N` (HERO's touch sensor).
 4. **close** -- the fingers close at :data:`CLOSE_SPEED`; the gripper servo's force limit
    is the procedure's grip force (twice it on the tendon), so once the pads touch they
-   press with that force per pad whatever the object's width.
+   press with that force per pad whatever the object's width. Like a current-limited
+   gripper motor, the closing ends when the fingers stall (at the force limit, or fully
+   closed on nothing); the command then jumps to its end, which keeps the saturated servo
+   pressing with the same force, and the squeeze settles for :data:`T_SQUEEZE`.
 5. **lift** and **hold while carrying** -- the hand rises 3 in, then the arm swings
    toward the waste box for 2 s. The arm's joint torques are limited (payload), so a
    load it cannot hold sags instead of rising.
@@ -24,7 +27,8 @@ Every procedure runs the same script with different hand poses:
 Judging is the referee's, on the physical state (causes in the order they are checked):
 
 * ``pushed`` -- before the fingers close, the hand touched the object and it moved more
-  than 10 mm or tilted more than 5 deg from where it lay;
+  than 10 mm or tilted more than 5 deg from where it lay (watched at every controller
+  update of the approach: the attempt ends as soon as that happens);
 * ``jam`` -- the hand stopped more than :data:`JAM_MM` short of its grasp pose measured
   against the object (the target moves with the object), touching it;
 * ``crushed`` -- a finger's measured normal force on the object exceeded the material's
@@ -36,6 +40,9 @@ Judging is the referee's, on the physical state (causes in the order they are ch
 * ``slip`` -- otherwise not held: success needs the object at least 2 in above its rest
   height, touching both fingers (anywhere on a finger), for 2 s of carrying, drifting
   less than 10 mm and 10 deg relative to the hand.
+
+A settle (before the approach, after it) ends early once every joint, the object's
+too, moves slower than :data:`STILL_SPEED`. The carry is always the full :data:`HOLD_S`.
 
 Nothing but contact forces moves the object. The robot's own view -- its finger touch
 sensors both reading contact at the end, with the hand up -- is reported beside the
