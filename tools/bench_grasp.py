@@ -2,9 +2,9 @@
 
 For a few representative attempts it prints, in the same run and on the same model:
 
-* the wall time of the attempt, the part of it spent on the wrist-sonar scans (timed in
-  the attempt itself), and the physics steps per second of the rest (set-up plus the
-  controller loop);
+* the wall time of the attempt, the part of it spent on the wrist-sonar scans and on the
+  rest of the set-up (both timed in the attempt itself), and the physics steps per second
+  of the controller loop (from its first step to the verdict);
 * the steps per second of a bare Python ``mj_step`` loop that replays the very same
   controls from the very same start state (so the contacts are the same), and of
   ``mujoco.rollout`` doing the same in C;
@@ -76,6 +76,9 @@ def bare_replay(world, log, repeat):
     best_loop = 0.0
     final = None
     for _ in range(repeat):
+        # A reset first wakes every body, as placing the object does (the state vector
+        # does not hold MuJoCo's sleep states).
+        mujoco.mj_resetData(m, d)
         mujoco.mj_setState(m, d, log["state"], state_spec)
         t = time.perf_counter()
         for u, n in zip(ctrl, nstep):
@@ -98,9 +101,15 @@ SCANS = ("look_height", "centre_on_object", "sonar_profile")
 @contextlib.contextmanager
 def timed_scans():
     """Time the attempt's wrist-sonar scans (first look, centring, height profile) as it
-    runs them: yields a one-element list that holds their wall seconds afterwards."""
-    total = [0.0]
+    runs them, and note when its controller loop starts (the ``_Run`` is made just before
+    the first physics step): yields ``[scan seconds, loop start]``, filled in as it runs."""
+    total = [0.0, None]
     saved = {name: getattr(grasping, name) for name in SCANS}
+    run_init = grasping._Run.__init__
+
+    def loop_start(self, *args, **kwargs):
+        run_init(self, *args, **kwargs)
+        total[1] = time.perf_counter()
 
     def timed(fn):
         def call(*args, **kwargs):
@@ -114,17 +123,20 @@ def timed_scans():
 
     for name, fn in saved.items():
         setattr(grasping, name, timed(fn))
+    grasping._Run.__init__ = loop_start
     try:
         yield total
     finally:
         for name, fn in saved.items():
             setattr(grasping, name, fn)
+        grasping._Run.__init__ = run_init
 
 
 def bench_cases(repeat: int) -> None:
     referee = Referee()
     print(
-        f"{'attempt':44s} {'result':10s} {'wall s':>7s} {'scan s':>7s} {'sim s':>6s} "
+        f"{'attempt':44s} {'result':10s} {'wall s':>7s} {'scan s':>7s} {'setup s':>7s} "
+        f"{'sim s':>6s} "
         f"{'steps':>6s} {'ctrl st/s':>10s} {'bare st/s':>10s} {'rollout':>9s} {'ctrl/bare':>9s}"
     )
     ratios = []
@@ -134,20 +146,22 @@ def bench_cases(repeat: int) -> None:
         sighting = referee.sighting(slug)
         world.place_object()
         grasping.run_grasp(world, proc, theta, sighting)  # warm-up (caches, CPU clocks)
-        walls, cpus, scans = [], [], []
+        walls, cpus, scans, loops = [], [], [], []
         for _ in range(repeat):
             world.place_object()
-            with timed_scans() as scan_time:
+            with timed_scans() as timing:
                 t, c = time.perf_counter(), time.process_time()
                 outcome = grasping.run_grasp(world, proc, theta, sighting)
-                walls.append(time.perf_counter() - t)
+                end = time.perf_counter()
+                walls.append(end - t)
                 cpus.append(time.process_time() - c)
-            scans.append(scan_time[0])
+            scans.append(timing[0])
+            loops.append(end - timing[1])
         best = min(range(repeat), key=lambda i: walls[i])
-        wall, scan = walls[best], scans[best]
+        wall, scan, loop = walls[best], scans[best], loops[best]
         medians.append(statistics.median(walls))
         cpu_medians.append(statistics.median(cpus))
-        ctrl_rate = outcome.steps / (wall - scan)
+        ctrl_rate = outcome.steps / loop
         log, again, final_ctrl = record_controls(world, proc, theta, sighting)
         loop_rate, roll_rate, final_bare = bare_replay(world, log, repeat)
         same = np.allclose(final_ctrl, final_bare, atol=1e-9)
@@ -155,7 +169,8 @@ def bench_cases(repeat: int) -> None:
         result = "success" if outcome.success else outcome.cause
         print(
             f"{slug + ' ' + proc + ' @' + str(theta):44s} {result:10s} {wall:7.3f} "
-            f"{scan:7.4f} {outcome.sim_time:6.2f} {outcome.steps:6d} {ctrl_rate:10.0f} "
+            f"{scan:7.4f} {wall - scan - loop:7.4f} {outcome.sim_time:6.2f} {outcome.steps:6d} "
+            f"{ctrl_rate:10.0f} "
             f"{loop_rate:10.0f} "
             f"{roll_rate:9.0f} {100 * ctrl_rate / loop_rate:8.0f}%"
             + ("" if same else "  (replay diverged)")
@@ -172,8 +187,9 @@ def bench_cases(repeat: int) -> None:
     )
     print(
         "(wall: the whole attempt, best of the repeats; scan: its wrist-sonar first look, "
-        "centring and height scans, timed in that attempt; ctrl st/s: physics steps per "
-        "second of the rest, i.e. set-up plus the controller loop)"
+        "centring and height scans, timed in that attempt; setup: the rest before the "
+        "first physics step (planning, placing the robot); ctrl st/s: physics steps per "
+        "second of the controller loop, from its first step to the verdict)"
     )
 
 
