@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from hero_sim.grasping import controllers
 from hero_sim.grasping.controllers import CAUSES, run_grasp
 from hero_sim.grasping.noise import GraspNoise, draw_error, perturbed_placement
 from hero_sim.grasping.referee import Referee
@@ -71,6 +72,22 @@ def test_a_squeeze_above_the_crush_force_crushes_the_foam_cup():
     hard = run_grasp(world, "Front-Wrap", 0, referee.sighting(foam), grip_n=16.0)
     assert not hard.success and hard.cause == "crushed", hard.detail
     assert hard.max_pad_force_n > foam.surface.crush_n
+
+
+@pytest.mark.parametrize("width_mm", (10, 55))
+def test_the_closing_ends_at_the_stall_with_the_squeeze_the_full_ramp_gives(width_mm, monkeypatch):
+    # Ending the command ramp once the fingers stall at the force limit changes nothing
+    # the referee sees; it only skips the ramp's idle rest.
+    box = user(name=f"slab-{width_mm}", shape="box", size=[width_mm / 25.4, 3.5, 2.0], mass=0.03)
+    stalled = attempt(box, "Front-Wrap")
+    monkeypatch.setattr(controllers, "STALL_UPDATES", 10**6)  # the ramp runs to its end
+    full = attempt(box, "Front-Wrap")
+    assert stalled.success and full.success
+    assert stalled.steps < full.steps
+    for a, b in zip(stalled.pad_forces_n, full.pad_forces_n):
+        assert a == pytest.approx(b, rel=0.01)
+    assert stalled.lift_height == pytest.approx(full.lift_height, abs=1e-4)
+    assert stalled.drift_mm == pytest.approx(full.drift_mm, abs=0.1)
 
 
 def test_a_can_wider_than_the_gripper_is_pushed_not_grasped():
