@@ -2,14 +2,16 @@
 
 For a few representative attempts it prints, in the same run and on the same model:
 
-* the wall time of the attempt, the part of it spent on the wrist-sonar height scan, and
-  the physics steps per second of the rest (set-up plus the controller loop);
+* the wall time of the attempt, the part of it spent on the wrist-sonar scans and on the
+  rest of the set-up (both timed in the attempt itself), and the physics steps per second
+  of the controller loop (from its first step to the verdict);
 * the steps per second of a bare Python ``mj_step`` loop that replays the very same
   controls from the very same start state (so the contacts are the same), and of
   ``mujoco.rollout`` doing the same in C;
 * the controller's rate as a percentage of the bare loop's (target: at least 50 %).
 
-It prints the median wall time of one attempt (target: at most 0.2 s). Then it times the
+It prints the median wall time of one attempt (target: at most 0.2 s), and its CPU time
+(which other jobs on the machine do not inflate). Then it times the
 unperturbed grasp matrix (27 objects x 5 procedures x 4 approaches, plus overhead vision
 per object) and prints the mean wall time per attempt. The perturbed matrix's time is
 ``cshero grasp-matrix --objects all --trials 10 --workers 2``'s own summary (target: at
@@ -21,6 +23,7 @@ Usage: ``python tools/bench_grasp.py [--skip-matrix] [--repeat N]``
 from __future__ import annotations
 
 import argparse
+import contextlib
 import statistics
 import time
 
@@ -73,6 +76,9 @@ def bare_replay(world, log, repeat):
     best_loop = 0.0
     final = None
     for _ in range(repeat):
+        # A reset first wakes every body, as placing the object does (the state vector
+        # does not hold MuJoCo's sleep states).
+        mujoco.mj_resetData(m, d)
         mujoco.mj_setState(m, d, log["state"], state_spec)
         t = time.perf_counter()
         for u, n in zip(ctrl, nstep):
@@ -89,35 +95,73 @@ def bare_replay(world, log, repeat):
     return best_loop, best_roll, final
 
 
+SCANS = ("look_height", "centre_on_object", "sonar_profile")
+
+
+@contextlib.contextmanager
+def timed_scans():
+    """Time the attempt's wrist-sonar scans (first look, centring, height profile) as it
+    runs them, and note when its controller loop starts (the ``_Run`` is made just before
+    the first physics step): yields ``[scan seconds, loop start]``, filled in as it runs."""
+    total = [0.0, None]
+    saved = {name: getattr(grasping, name) for name in SCANS}
+    run_init = grasping._Run.__init__
+
+    def loop_start(self, *args, **kwargs):
+        run_init(self, *args, **kwargs)
+        total[1] = time.perf_counter()
+
+    def timed(fn):
+        def call(*args, **kwargs):
+            t = time.perf_counter()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                total[0] += time.perf_counter() - t
+
+        return call
+
+    for name, fn in saved.items():
+        setattr(grasping, name, timed(fn))
+    grasping._Run.__init__ = loop_start
+    try:
+        yield total
+    finally:
+        for name, fn in saved.items():
+            setattr(grasping, name, fn)
+        grasping._Run.__init__ = run_init
+
+
 def bench_cases(repeat: int) -> None:
     referee = Referee()
     print(
-        f"{'attempt':44s} {'result':10s} {'wall s':>7s} {'scan s':>7s} {'sim s':>6s} "
+        f"{'attempt':44s} {'result':10s} {'wall s':>7s} {'scan s':>7s} {'setup s':>7s} "
+        f"{'sim s':>6s} "
         f"{'steps':>6s} {'ctrl st/s':>10s} {'bare st/s':>10s} {'rollout':>9s} {'ctrl/bare':>9s}"
     )
     ratios = []
-    medians = []
+    medians, cpu_medians = [], []
     for slug, proc, theta in CASES:
         world = referee.world(slug)
         sighting = referee.sighting(slug)
         world.place_object()
         grasping.run_grasp(world, proc, theta, sighting)  # warm-up (caches, CPU clocks)
-        walls = []
+        walls, cpus, scans, loops = [], [], [], []
         for _ in range(repeat):
             world.place_object()
-            t = time.perf_counter()
-            outcome = grasping.run_grasp(world, proc, theta, sighting)
-            walls.append(time.perf_counter() - t)
-        wall = min(walls)
-        scans = []
-        for _ in range(repeat):
-            t = time.perf_counter()
-            view, _ = grasping.centre_on_object(world, sighting, theta, None, None)
-            grasping.sonar_profile(world, view, theta)
-            scans.append(time.perf_counter() - t)
-        scan = min(scans)
+            with timed_scans() as timing:
+                t, c = time.perf_counter(), time.process_time()
+                outcome = grasping.run_grasp(world, proc, theta, sighting)
+                end = time.perf_counter()
+                walls.append(end - t)
+                cpus.append(time.process_time() - c)
+            scans.append(timing[0])
+            loops.append(end - timing[1])
+        best = min(range(repeat), key=lambda i: walls[i])
+        wall, scan, loop = walls[best], scans[best], loops[best]
         medians.append(statistics.median(walls))
-        ctrl_rate = outcome.steps / (wall - scan)
+        cpu_medians.append(statistics.median(cpus))
+        ctrl_rate = outcome.steps / loop
         log, again, final_ctrl = record_controls(world, proc, theta, sighting)
         loop_rate, roll_rate, final_bare = bare_replay(world, log, repeat)
         same = np.allclose(final_ctrl, final_bare, atol=1e-9)
@@ -125,7 +169,8 @@ def bench_cases(repeat: int) -> None:
         result = "success" if outcome.success else outcome.cause
         print(
             f"{slug + ' ' + proc + ' @' + str(theta):44s} {result:10s} {wall:7.3f} "
-            f"{scan:7.4f} {outcome.sim_time:6.2f} {outcome.steps:6d} {ctrl_rate:10.0f} "
+            f"{scan:7.4f} {wall - scan - loop:7.4f} {outcome.sim_time:6.2f} {outcome.steps:6d} "
+            f"{ctrl_rate:10.0f} "
             f"{loop_rate:10.0f} "
             f"{roll_rate:9.0f} {100 * ctrl_rate / loop_rate:8.0f}%"
             + ("" if same else "  (replay diverged)")
@@ -136,12 +181,15 @@ def bench_cases(repeat: int) -> None:
     )
     print(
         f"one grasp attempt, median wall time over the cases: "
-        f"{statistics.median(medians):.3f} s (target <= 0.2 s)"
+        f"{statistics.median(medians):.3f} s (target <= 0.2 s); CPU time "
+        f"{statistics.median(cpu_medians):.3f} s; mean over the cases "
+        f"{statistics.mean(medians):.3f} s wall, {statistics.mean(cpu_medians):.3f} s CPU"
     )
     print(
-        "(wall: the whole attempt, best of the repeats; scan: its wrist-sonar centring and "
-        "height scans; ctrl st/s: physics steps per second of the rest, i.e. set-up plus "
-        "the controller loop)"
+        "(wall: the whole attempt, best of the repeats; scan: its wrist-sonar first look, "
+        "centring and height scans, timed in that attempt; setup: the rest before the "
+        "first physics step (planning, placing the robot); ctrl st/s: physics steps per "
+        "second of the controller loop, from its first step to the verdict)"
     )
 
 
