@@ -24,8 +24,31 @@ from hero_sim.envs import ENV_ID
 from hero_sim.envs.agents import test_options
 
 
+class EpisodeCosts(gym.Wrapper):
+    """Records each finished episode's seconds (without error costs) and its return."""
+
+    def __init__(self, env):
+        super().__init__(env)
+        self.costs: list[float] = []
+        self.returns: list[float] = []
+        self._return = 0.0
+
+    def reset(self, **kwargs):
+        self._return = 0.0
+        return self.env.reset(**kwargs)
+
+    def step(self, action):
+        obs, reward, term, trunc, info = self.env.step(action)
+        self._return += float(reward)
+        if term or trunc:
+            self.costs.append(float(self.env.unwrapped._spent))
+            self.returns.append(self._return)
+        return obs, reward, term, trunc, info
+
+
 def make_env(scenario: str, objects: str, error_cost: float):
     env = gym.make(ENV_ID, scenario=scenario, objects=objects, error_cost=error_cost)
+    env = EpisodeCosts(env)
     env = FlattenObservation(env)
     return ActionMasker(env, lambda e: e.unwrapped.action_masks())
 
@@ -41,7 +64,14 @@ def main() -> None:
     model = MaskablePPO("MlpPolicy", env, seed=args.seed, n_steps=512, batch_size=128, verbose=0)
     start = time.perf_counter()
     model.learn(total_timesteps=args.steps)
-    print(f"trained {args.steps} steps in {time.perf_counter() - start:.0f} s")
+    seconds = time.perf_counter() - start
+    record = env.get_wrapper_attr("costs"), env.get_wrapper_attr("returns")
+    costs_train, returns_train = record
+    print(
+        f"trained {args.steps} steps in {seconds:.0f} s ({args.steps / seconds:.1f} steps/s "
+        f"with the policy updates): {len(costs_train)} training episodes, cost per episode "
+        f"first 10 {np.mean(costs_train[:10]):.0f} s, last 10 {np.mean(costs_train[-10:]):.0f} s"
+    )
     test = make_env(args.scenario, "test", args.error_cost)
     scenario = test.unwrapped.scenario
     firsts, costs, total = 0, [], 0.0
@@ -62,7 +92,8 @@ def main() -> None:
         costs.append(spent)
     print(
         f"test: first attempt {firsts}/{len(costs)}, {np.mean(costs):.0f} s per object, "
-        f"total with error costs {total:.0f} s"
+        f"total with error costs {total:.0f} s (training and test together: "
+        f"{total - sum(returns_train):.0f} s)"
     )
 
 
