@@ -2,27 +2,45 @@
 
 CS-ID3 chooses greedily by I^2/C, which cannot see that an expensive feature saves more
 later (the synthetic concept at cost condition 4: greedy settles at 20.6 against an
-optimal 16.1). With ``lookahead = k`` CS-ID3 instead chooses, at a node whose examples
-are S, the feature minimising an estimate of the expected cost of classifying the
-object from there, computed over the library with a k-step search:
+optimal 16.1). With ``lookahead = k`` CS-ID3 instead chooses, at a node reached by the
+path P (its (feature, value) pairs), the feature minimising an estimate of the expected
+cost of classifying the object from there, computed over the library with a k-step
+search:
 
-    Q_k(S, F) = c(F) + sum_v n_v/n * V_{k-1}(S_v) + n_unknown/n * R'(S)
-    V_k(S)    = 0 when S is pure or no feature has I > 0 (a leaf: CS-ID3 predicts there),
-                else min over the beam of Q_k(S, F)
+    Q_k(S, F) = c(F) + sum_v p_v * V_{k-1}(S_v)
+    V_k(S)    = 0 when S is a leaf (below), else min over the beam of Q_k(S, F)
     V_0(S)    = R(S): the expected cost of finishing S greedily, as CS-ID3 would (the
                 I^2/C test, then recursively in each branch; a rollout of the paper's rule)
 
-where n = |S|, S_v are the examples whose value of F falls in branch v, and n_unknown
-counts the examples of S that lack F (partial examples). As in Tan's information gain,
-an example lacking F tells nothing about it: with that weight measuring F is assumed to
-leave S as it was, priced by R'(S) = H(S) * min_F c(F) / I(F) (S's entropy at the
-cheapest cost per bit left; the same stands in below ``MAX_ROLLOUT`` greedy tests).
-Branch probabilities are the library's own frequencies: the search is only as good as
-the library (it estimates, it does not know the concept). On complete examples of the
-synthetic concept it finds the optimal tree for each cost assignment tested
-(``tests/cslearn/test_lookahead.py``); greedy I^2/C does not in condition 4 (20.6 against
-16.1). On partial examples the frequencies are biased (an example knows a feature when
-its path measured it), and so can the search be (docs/results.md).
+**The library read as rules.** S is not the set of examples that know P's values (the
+tree's node) but every saved example *consistent* with P: each example, partial as
+CS-ID3 saved it, is read as the rule "an object with these values has this class", and
+an example lacking a feature of P is consistent with either value. Splitting S on F, an
+example that knows F goes to its branch; one that lacks F goes to every branch, its
+weight shared by the branch frequencies p_v (the weights, among the examples of S that
+know F, of each value), as C4.5 shares a case with an unknown value; a share below
+:data:`MIN_WEIGHT` is dropped. Why: an example knows a feature only when its path
+measured it, so the examples that know F at a node are the ones the *current* tree sent
+through F. Counting only them (the first version of this module) confirms the current
+tree: a test put where it does not belong keeps the examples that would show it
+useless from ever knowing the better test (the synthetic concept, cell 0/4, run 2:
+D (37) tested before C (1) under B = A = false, because 16 examples there knew D and
+not C). Read as rules, those 16 examples are in both branches of C, and C's branch
+C = false is pure.
+
+* **Refuted rules.** An example is dropped when another of a different class has every
+  value it has and knows more (:meth:`Lookahead.refuted`): the early examples of a young
+  tree, such as the first one (nothing known) or ``C = true -> positive``, that a later,
+  fuller example contradicts.
+* **Leaves.** S is a leaf when its classes other than the most common weigh at most
+  :data:`NOISE` of it (rules the tree has outgrown but nothing refuted yet: they are in
+  every branch of the features they lack and would keep S impure for ever), or when no
+  feature has I > 0 over S.
+
+Branch frequencies are the library's own: the search is only as good as the library (it
+estimates, it does not know the concept). On complete examples of the synthetic concept
+it finds the optimal tree for each cost assignment tested; on the partial examples of a
+run, the tree CS-ID3 converges to (``tests/cslearn/test_lookahead.py``; docs/results.md).
 
 * **Beam.** At every node of the search only the ``beam`` most promising features are
   expanded: half by I (so an expensive but decisive feature is looked at), the rest by
@@ -30,7 +48,8 @@ its path measured it), and so can the search be (docs/results.md).
   statistic 2 n ln2 I at least 3.84, chi-square 5 %, one degree of freedom): a cheap
   irrelevant feature's chance gain on a few partial examples would otherwise look like a
   bargain to a minimising search. A node with no significant gain is decided by I^2/C.
-  The feature tested here before (the node's memory) is always evaluated.
+  The feature tested here before (the node's memory) is always evaluated; only the
+  features significant at the decided node are looked at below it.
 * **Hysteresis.** A node keeps the feature it tested before unless another's estimate is
   lower by more than :data:`LOOKAHEAD_TOLERANCE` (relative): estimates drift with every
   example, and a strict argmin would let the tree swap tests for ever (as
@@ -51,12 +70,15 @@ Deeper in the search, after hypothetical tests T:
   costs asked now are used at every depth: the approximation is that a move planned
   from where the robot stands now prices every later test.
 
-Bounded time: the search makes one vectorised count per expanded node (:func:`expand`:
-every beam feature's branches and the gains within them at once), so a decision costs
-about ``1 + beam * branches`` counts at k = 2, plus one count per greedy-completion node
-(memoised per decision); ``tools/bench_learners.py`` measures it (target: 50 ms per
-decision at 10^3 examples x 72 features, k = 2). CS-ID3 keeps a node's choice until the
-node's examples grew by 5 % (``CSID3.REEVALUATE``).
+Bounded time: the search makes one vectorised count per expanded node
+(:func:`expand_wild`: every beam feature's branches and the gains within them at once),
+memoised per decision, and counts at most :data:`BUDGET` (example, split, column) cells
+per decision; past it, the entropy priced at the cheapest cost per bit
+(``H(S) * min_F c(F) / I(F)``) stands in, as it does below ``MAX_ROLLOUT`` greedy
+tests. On the synthetic domain no decision reaches the budget; at 10^3 examples x 72
+features it allows about a dozen counts. ``tools/bench_learners.py`` measures it
+(target: 50 ms per decision at 10^3 examples x 72 features, k = 2). CS-ID3 keeps a
+node's choice until the node's examples grew by 5 % (``CSID3.REEVALUATE``).
 """
 
 from __future__ import annotations
@@ -78,6 +100,14 @@ DEFAULT_BEAM = 6
 SIGNIFICANCE = 3.841
 MAX_LOOKAHEAD = 4
 MAX_ROLLOUT = 8  # tests of the greedy completion below the search's horizon
+#: weight fraction of a node's minority classes taken for outgrown rules (a leaf)
+NOISE = 0.10
+#: a rule lacking a split whose share of weight in a branch falls below this is dropped
+MIN_WEIGHT = 0.1
+#: (example, split, column) cells counted per decision; beyond, the entropy price stands
+#: in (about 40 ms of counting; ~12 expansions at 10^3 examples x 72 features, hundreds
+#: on the synthetic domain)
+BUDGET = 1_000_000
 
 
 def check_lookahead(lookahead, beam) -> tuple[int, int]:
@@ -142,65 +172,6 @@ def useful_features(library: Library) -> list[Feature]:
     return [f for f, keep in zip(library.features, ok) if keep]
 
 
-def branch_gains(library: Library, idx: np.ndarray, split: int, cols: np.ndarray):
-    """For each branch v of feature ``split`` over the examples ``idx``: its code, size,
-    class entropy and the information gain of every column of ``cols`` within it.
-
-    Returns ``(codes, n_v, h_v, gains[v, m])``; examples lacking ``split`` are in no branch.
-    """
-    return expand(library, idx, np.array([split]), cols)[0]
-
-
-def expand(library: Library, idx: np.ndarray, splits: np.ndarray, cols: np.ndarray) -> list:
-    """:func:`branch_gains` of every feature of ``splits`` at once: one ``bincount`` over
-    (split, branch, column code, class) triples. A split's own column has gain 0 within
-    its branches (one value there), so ``cols`` may include the splits."""
-    k = len(library.classes)
-    splits = np.asarray(splits, dtype=np.int64)
-    cols = np.asarray(cols, dtype=np.int64)
-    m, ns = cols.size, splits.size
-    codes_all = library.codes[idx].astype(np.int64)
-    y = library.labels[idx].astype(np.int64)
-    b = codes_all[:, splits]  # (n, P)
-    width = np.maximum(library.ncodes[splits].astype(np.int64), 1)
-    boff = np.concatenate(([0], np.cumsum(width)[:-1]))
-    nbt = int(width.sum())
-    known_b = b >= 0
-    bflat = np.where(known_b, boff[None, :] + b, -1)  # (n, P) global branch id
-    cls = np.bincount((bflat * k + y[:, None])[known_b], minlength=nbt * k).reshape(nbt, k)
-    n_v = cls.sum(axis=1).astype(float)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        h_v = np.where(
-            n_v > 0, np.log2(np.maximum(n_v, 1)) - _xlogx(cls).sum(axis=1) / np.maximum(n_v, 1), 0.0
-        )
-    h_v = np.where(h_v > 1e-12, h_v, 0.0)
-    if m:
-        nc1 = np.maximum(library.ncodes[cols].astype(np.int64), 1)
-        off = np.concatenate(([0], np.cumsum(nc1)[:-1]))
-        total = int(nc1.sum())
-        sub = codes_all[:, cols]  # (n, m)
-        ok = known_b[:, :, None] & (sub >= 0)[:, None, :]  # (n, P, m)
-        flat = (
-            (bflat[:, :, None] * total + (off[None, :] + sub)[:, None, :]) * k + y[:, None, None]
-        )[ok]
-        counts = np.bincount(flat, minlength=nbt * total * k).reshape(nbt, total, k)
-        n_code = counts.sum(axis=2)
-        per_code = _xlogx(n_code) - _xlogx(counts).sum(axis=2)  # n_vw * H(S_vw)
-        weighted = np.add.reduceat(per_code, off, axis=1)
-        n_known = np.add.reduceat(n_code, off, axis=1)
-        nv = np.maximum(n_v, 1.0)[:, None]
-        g = h_v[:, None] - weighted / nv - ((n_v[:, None] - n_known) / nv) * h_v[:, None]
-        g = np.where(h_v[:, None] > 0, g, 0.0)
-    else:
-        g = np.zeros((nbt, 0))
-    out = []
-    for p in range(ns):
-        rows = np.arange(boff[p], boff[p] + width[p])
-        present = rows[n_v[rows] > 0]
-        out.append((present - boff[p], n_v[present], h_v[present], g[present]))
-    return out
-
-
 class PathCosts:
     """Costs at the nodes of a hypothetical path (see the module doc).
 
@@ -263,6 +234,91 @@ def group_mates(features: Sequence[Feature]) -> np.ndarray:
     return hit
 
 
+def expand_wild(
+    library: Library, idx: np.ndarray, w: np.ndarray, splits: np.ndarray, cols: np.ndarray
+) -> list:
+    """The children of every feature of ``splits`` over the examples ``idx`` (weights
+    ``w``) read as rules (see the module doc): an example lacking the split goes to every
+    branch, its weight shared in proportion to the branch frequencies.
+
+    Returns, per split, ``(codes, p, rows, weights, h, gains, minority)``: the branch codes
+    some example of ``idx`` has, their frequencies among the examples knowing the split,
+    the examples of each child and their weights, each child's class entropy, the
+    information gain of every column of ``cols`` within each child (``gains[v, m]``) and
+    the weight fraction of each child's classes other than its most common. One weighted
+    ``bincount`` over (split, branch, column code, class) for all splits at once.
+    """
+    k = len(library.classes)
+    splits = np.asarray(splits, dtype=np.int64)
+    cols = np.asarray(cols, dtype=np.int64)
+    codes_all = library.codes[idx].astype(np.int64)
+    y_all = library.labels[idx].astype(np.int64)
+    pair_row, pair_branch, pair_w, out_meta = [], [], [], []
+    nbt = 0
+    for s in splits.tolist():
+        col = codes_all[:, s]
+        known = col >= 0
+        present = np.unique(col[known])
+        wk = np.array([w[col == v].sum() for v in present.tolist()], float)
+        p = wk / wk.sum() if wk.size else wk
+        unknown = np.flatnonzero(~known)
+        rows_s, ws = [], []
+        for b, v in enumerate(present.tolist()):
+            member = np.flatnonzero(col == v)
+            wm = w[member]
+            if unknown.size:
+                share = w[unknown] * p[b]
+                keep = share >= MIN_WEIGHT  # a rule spread thinner is dropped (bounded work)
+                member = np.concatenate((member, unknown[keep]))
+                wm = np.concatenate((wm, share[keep]))
+            rows_s.append(member)
+            ws.append(wm)
+            pair_row.append(member)
+            pair_w.append(wm)
+            pair_branch.append(np.full(member.size, nbt + b, dtype=np.int64))
+        out_meta.append((present, p, rows_s, ws, nbt))
+        nbt += present.size
+    if not nbt:
+        return [
+            (m[0], m[1], [], [], np.zeros(0), np.zeros((0, cols.size)), np.zeros(0))
+            for m in out_meta
+        ]
+    r = np.concatenate(pair_row)
+    br = np.concatenate(pair_branch)
+    pw = np.concatenate(pair_w)
+    y = y_all[r]
+    cls = np.bincount(br * k + y, weights=pw, minlength=nbt * k).reshape(nbt, k)
+    n_b = cls.sum(axis=1)
+    nb1 = np.where(n_b > 0, n_b, 1.0)
+    h_b = np.log2(nb1) - _xlogx(cls).sum(axis=1) / nb1
+    h_b = np.where(h_b > 1e-9, h_b, 0.0)
+    minority = np.where(n_b > 0, 1.0 - cls.max(axis=1) / nb1, 0.0)
+    m = cols.size
+    if m:
+        nc1 = np.maximum(library.ncodes[cols].astype(np.int64), 1)
+        off = np.concatenate(([0], np.cumsum(nc1)[:-1]))
+        total = int(nc1.sum())
+        sub = codes_all[r][:, cols]  # (pairs, m)
+        ok = sub >= 0
+        flat = ((br[:, None] * total + off[None, :] + sub) * k + y[:, None])[ok]
+        wts = np.broadcast_to(pw[:, None], sub.shape)[ok]
+        counts = np.bincount(flat, weights=wts, minlength=nbt * total * k).reshape(nbt, total, k)
+        n_code = counts.sum(axis=2)
+        per_code = _xlogx(n_code) - _xlogx(counts).sum(axis=2)
+        weighted = np.add.reduceat(per_code, off, axis=1)
+        n_known_m = np.add.reduceat(n_code, off, axis=1)
+        hb = h_b[:, None]
+        g = hb - weighted / nb1[:, None] - ((n_b[:, None] - n_known_m) / nb1[:, None]) * hb
+        g = np.where(hb > 0, g, 0.0)
+    else:
+        g = np.zeros((nbt, 0))
+    out = []
+    for present, p, rows_s, ws, first in out_meta:
+        sl = slice(first, first + present.size)
+        out.append((present, p, [idx[rows] for rows in rows_s], ws, h_b[sl], g[sl], minority[sl]))
+    return out
+
+
 class Lookahead:
     """The k-step search over one library (see the module doc)."""
 
@@ -272,12 +328,64 @@ class Lookahead:
         self.beam = int(beam)
         self.evaluations = 0  # (node, feature) pairs expanded, for benchmarks
         self.rollouts = 0  # greedy completion nodes counted, for benchmarks
+        self.expansions = 0  # vectorised counts (expand_wild calls), for benchmarks
+        self.work = 0  # (example, split, column) cells counted: bounded per decision
         self._memo: dict = {}
+        self._refuted: tuple[int, int, np.ndarray] | None = None  # (layout, n, mask)
+        self.noise = NOISE
+        self._budget = BUDGET
+
+    # ---- the library read as rules --------------------------------------------------------
+    def refuted(self) -> np.ndarray:
+        """Mask of the examples another example refutes: one of another class that has
+        every value this one has and knows more (see the module doc). Kept up to date as
+        examples are added; counted again when the library's codes are renumbered."""
+        lib = self.library
+        n = len(lib)
+        codes, labels = lib.codes, lib.labels
+        hit = self._refuted
+        if hit is not None and hit[0] == lib.layout and hit[1] <= n:
+            mask, start = np.concatenate((hit[2], np.zeros(n - hit[1], bool))), hit[1]
+        else:
+            mask, start = np.zeros(n, bool), 0
+        known = codes >= 0
+        nknown = known.sum(axis=1)
+        block = 64
+        for lo in range(start, n, block):
+            hi = min(n, lo + block)
+            cb, kb = codes[lo:hi], known[lo:hi]
+            other = labels[None, :] != labels[lo:hi, None]  # (b, n)
+            # rows of the block refuted by any example (one that has all their values)
+            has_all = ((codes[None, :, :] == cb[:, None, :]) | ~kb[:, None, :]).all(axis=2)
+            more = nknown[None, :] > nknown[lo:hi, None]
+            mask[lo:hi] |= (has_all & other & more).any(axis=1)
+            if start:  # the new rows may refute older ones
+                older = np.arange(lo)
+                sub = (
+                    (codes[older][None, :, :] == cb[:, None, :]) | ~known[older][None, :, :]
+                ).all(axis=2)
+                sub &= other[:, :lo] & (nknown[None, :lo] < nknown[lo:hi, None])
+                mask[:lo] |= sub.any(axis=0)
+        self._refuted = (lib.layout, n, mask)
+        return mask
+
+    def rules(self, trail, classes: np.ndarray | None = None) -> np.ndarray:
+        """The examples (not refuted; of ``classes`` when given) consistent with the
+        (column, code) pairs of ``trail``: each knows the value or lacks the feature."""
+        lib = self.library
+        ok = ~self.refuted()
+        codes = lib.codes
+        for col, code in trail:
+            c = codes[:, col]
+            ok &= (c == code) | (c < 0)
+        if classes is not None:
+            ok &= classes[lib.labels]
+        return np.flatnonzero(ok)
 
     # ---- the estimator ---------------------------------------------------------------------
     @staticmethod
     def horizon(h: float, g: np.ndarray, c: np.ndarray) -> float:
-        """V_0: the entropy left priced at the cheapest cost per bit among informative."""
+        """The entropy left priced at the cheapest cost per bit among informative."""
         if h <= 0.0:
             return 0.0
         pos = g > GAIN_EPS
@@ -307,103 +415,90 @@ class Lookahead:
             chosen.append(extra)
         return np.array(sorted(chosen), dtype=np.int64)
 
-    def q_values(
-        self,
-        idx: np.ndarray,
-        cand: np.ndarray,
-        pick: np.ndarray,
-        depth: int,
-        trail: tuple[tuple[int, int], ...],
-        costs: PathCosts,
-        h: float,
-        g: np.ndarray,
-    ) -> np.ndarray:
-        """Q_depth(S, F) for the candidates at positions ``pick`` of ``cand``; ``trail``
-        is the hypothetical path to S as (column, branch code) pairs."""
-        n = float(idx.size)
-        path = tuple(c for c, _ in trail)
-        c_here = costs.at(path)[cand]
-        v0_here = self.horizon(h, g, c_here)
-        out = np.empty(pick.size)
-        lib = self.library
-        self.evaluations += int(pick.size)
-        branches = expand(lib, idx, cand[pick], cand)
-        for r, p in enumerate(pick.tolist()):
-            col = int(cand[p])
-            codes, n_v, h_v, g_v = branches[r]
-            vals = np.zeros(codes.size)
-            col_codes = lib.codes[idx, col]
-            for v in np.flatnonzero(h_v > 0.0).tolist():
-                sub = idx[col_codes == codes[v]]
-                child = trail + ((col, int(codes[v])),)
-                if depth <= 1:
-                    vals[v] = self.rollout(sub, cand, child, costs, h_v[v], g_v[v])
-                else:
-                    vals[v] = self.value(sub, cand, depth - 1, child, costs, h_v[v], g_v[v])
-            n_unknown = n - float(n_v.sum())
-            out[r] = float(c_here[p]) + float(n_v @ vals) / n + (n_unknown / n) * v0_here
-        return out
-
     def _key(self, trail, costs: PathCosts):
         # Without cost_after the costs do not depend on the order of the tests.
         return trail if costs.after is not None else frozenset(trail)
 
-    def rollout(self, idx, cand, trail, costs: PathCosts, h, g, depth: int = 0) -> float:
+    def q_values(self, idx, w, cand, pick, depth, trail, costs: PathCosts) -> np.ndarray:
+        """Q_depth(S, F) for the candidates at positions ``pick`` of ``cand``, S = the rules
+        ``idx`` (weights ``w``) at the end of ``trail`` (the hypothetical path from the
+        node decided, (column, code) pairs)."""
+        path = tuple(c for c, _ in trail)
+        c_here = costs.at(path)[cand]
+        out = np.empty(pick.size)
+        self.evaluations += int(pick.size)
+        self.expansions += 1
+        self.work += (idx.size + 256) * pick.size * cand.size
+        children = expand_wild(self.library, idx, w, cand[pick], cand)
+        for r, p in enumerate(pick.tolist()):
+            col = int(cand[p])
+            codes, prob, rows, ws, h_v, g_v, mino = children[r]
+            rest = cand != col  # a tested feature is no candidate below (the rules lacking
+            # it are in every branch, so its gain there is not 0)
+            val = 0.0
+            for v in np.flatnonzero(h_v > 0.0).tolist():
+                child = trail + ((col, int(codes[v])),)
+                args = (rows[v], ws[v], cand[rest], child, costs, h_v[v], g_v[v][rest], mino[v])
+                sub = self.rollout(*args) if depth <= 1 else self.value(*args, depth=depth - 1)
+                val += prob[v] * sub
+            out[r] = float(c_here[p]) + val
+        return out
+
+    def rollout(self, idx, w, cand, trail, costs: PathCosts, h, g, minority, depth: int = 0):
         """The horizon: the expected cost of finishing S with the greedy measure (I^2/C),
-        as CS-ID3 would; memoised per decision. Beyond ``MAX_ROLLOUT`` tests, or for the
-        examples lacking the tested feature, the entropy priced at the cheapest cost per
-        bit stands in."""
-        if h <= 0.0 or not (g > GAIN_EPS).any():
+        as CS-ID3 would, over the rules; memoised per decision. Beyond ``MAX_ROLLOUT``
+        tests the entropy priced at the cheapest cost per bit stands in."""
+        if h <= 0.0 or minority <= self.noise or not (g > GAIN_EPS).any():
             return 0.0
-        key = self._key(trail, costs)
+        key = ("r", self._key(trail, costs))
         hit = self._memo.get(key)
         if hit is not None:
             return hit
         path = tuple(c for c, _ in trail)
         c = costs.at(path)[cand]
-        v0 = self.horizon(h, g, c)
-        if depth >= MAX_ROLLOUT:
-            self._memo[key] = v0
-            return v0
+        if depth >= MAX_ROLLOUT or self.work >= self._budget:
+            out = self._memo[key] = self.horizon(h, g, c)
+            return out
         pos = choose(g, c, tan, TIE_TOLERANCE)
         if pos is None:
             self._memo[key] = 0.0
             return 0.0
         col = int(cand[pos])
-        codes, n_v, h_v, g_v = expand(self.library, idx, np.array([col]), cand)[0]
+        codes, prob, rows, ws, h_v, g_v, mino = expand_wild(
+            self.library, idx, w, np.array([col]), cand
+        )[0]
         self.rollouts += 1
-        col_codes = self.library.codes[idx, col]
-        total = 0.0
+        self.expansions += 1
+        self.work += (idx.size + 256) * cand.size
+        out = float(c[pos])
+        rest = cand != col
         for v in np.flatnonzero(h_v > 0.0).tolist():
-            sub = idx[col_codes == codes[v]]
             child = trail + ((col, int(codes[v])),)
-            total += n_v[v] * self.rollout(sub, cand, child, costs, h_v[v], g_v[v], depth + 1)
-        n = float(idx.size)
-        out = float(c[pos]) + total / n + (n - float(n_v.sum())) / n * v0
+            sub = self.rollout(
+                rows[v], ws[v], cand[rest], child, costs, h_v[v], g_v[v][rest], mino[v], depth + 1
+            )
+            out += prob[v] * sub
         self._memo[key] = out
         return out
 
-    @staticmethod
-    def horizons(h: np.ndarray, g: np.ndarray, c: np.ndarray) -> np.ndarray:
-        """V_0 of several nodes at once (rows of ``g``), with the same costs ``c``."""
-        if not h.size:
-            return np.zeros(0)
-        pos = g > GAIN_EPS
-        with np.errstate(divide="ignore", invalid="ignore"):
-            price = np.where(pos, c[None, :] / np.where(pos, g, 1.0), np.inf).min(axis=1)
-        return np.where((h > 0) & pos.any(axis=1), h * np.where(np.isfinite(price), price, 0), 0.0)
-
-    def value(self, idx, cand, depth, trail, costs, h, g) -> float:
+    def value(self, idx, w, cand, trail, costs, h, g, minority, depth: int = 1) -> float:
         """V_depth(S): 0 at a leaf, else the best Q over the beam."""
-        if h <= 0.0 or not (g > GAIN_EPS).any():
+        if h <= 0.0 or minority <= self.noise or not (g > GAIN_EPS).any():
             return 0.0
+        if depth <= 0 or self.work >= self._budget:
+            return self.rollout(idx, w, cand, trail, costs, h, g, minority)
+        key = ("v", depth, self._key(trail, costs))
+        hit = self._memo.get(key)
+        if hit is not None:
+            return hit
         c = costs.at(tuple(col for col, _ in trail))[cand]
-        if depth <= 0:
-            return self.rollout(idx, cand, trail, costs, h, g)
-        pick = self._beam(g, c, idx.size)
+        pick = self._beam(g, c, float(w.sum()))
         if not pick.size:  # nothing significant to expand: the greedy completion
-            return self.rollout(idx, cand, trail, costs, h, g)
-        return float(self.q_values(idx, cand, pick, depth, trail, costs, h, g).min())
+            out = self.rollout(idx, w, cand, trail, costs, h, g, minority)
+        else:
+            out = float(self.q_values(idx, w, cand, pick, depth, trail, costs).min())
+        self._memo[key] = out
+        return out
 
     # ---- the decision ------------------------------------------------------------------------
     def choose(
@@ -415,21 +510,40 @@ class Lookahead:
         preferred: int | None = None,
         tolerance: float = LOOKAHEAD_TOLERANCE,
         fallback: Callable[[], int | None] | None = None,
+        path: tuple[tuple[int, int], ...] | None = None,
+        classes: np.ndarray | None = None,
     ) -> int | None:
         """Position (into ``cand``) of the feature to test at the node ``idx``, or None when
-        no candidate has I > 0. ``preferred`` is a position (the memorised test). When no
-        gain is significant (thin data) ``fallback()`` decides (CS-ID3: I^2/C)."""
+        no candidate has I > 0 there. ``preferred`` is a position (the memorised test).
+        ``path`` is the node's (column, code) pairs: the search runs over the rules
+        consistent with it (of the ``classes`` mask over the library's classes when
+        given); None: over the rules among ``idx``. Where no gain among the rules is
+        significant (thin data) ``fallback()`` decides (CS-ID3: I^2/C)."""
         if g is None:
             g = gains(self.library, idx, cand)
         if not (g > GAIN_EPS).any():
             return None
-        h = entropy_of(self.library, idx)
+        if path is None or any(code < 0 for _, code in path):
+            rules = idx[~self.refuted()[idx]]
+        else:
+            rules = self.rules(path, classes)
+        h = entropy_of(self.library, rules)
+        gr = gains(self.library, rules, cand)
         c = costs.at(())[cand]
-        if not self.significant(g, idx.size).any():
+        ok = self.significant(gr, rules.size) & (g > GAIN_EPS)
+        if h <= 0.0 or not ok.any():
             return fallback() if fallback is not None else None
-        pick = self._beam(g, c, idx.size, preferred)
+        pick = self._beam(np.where(g > GAIN_EPS, gr, 0.0), c, rules.size, preferred)
+        if not pick.size:
+            return fallback() if fallback is not None else None
         self._memo = {}
-        q = self.q_values(idx, cand, pick, self.depth, (), costs, h, g)
+        self._budget = self.work + BUDGET
+        # The search looks only at the features informative here (significant over the
+        # rules, or expanded): bounded work; a feature that tells nothing at the node but
+        # would below it (a parity) is not seen.
+        sub = np.union1d(np.flatnonzero(self.significant(gr, rules.size)), pick)
+        at = np.searchsorted(sub, pick)
+        q = self.q_values(rules, np.ones(rules.size), cand[sub], at, self.depth, (), costs)
         best = float(q.min())
         if preferred is not None:
             hit = np.flatnonzero(pick == preferred)

@@ -367,7 +367,12 @@ class CSID3(Learner):
         after = getattr(state.probe, "cost_after", None)
         rows = state.notes.setdefault("path_cost_rows", {}) if after is not None else None
         costs = PathCosts(self.features, now, after, rows)
-        return self._chooser(("lazy", node["path"]), now, costs)
+        classes = None
+        if state.excluded:
+            lib = self.library
+            classes = np.array([c not in state.excluded for c in lib.classes], bool)
+        path = None if node["nearest"] else node["path"]
+        return self._chooser(("lazy", node["path"]), now, costs, path, classes)
 
     def _greedy(self, g, costs: PathCosts, candidates, pref):
         """The paper's choice (the measure, I^2/C) where the lookahead has no significant
@@ -381,9 +386,9 @@ class CSID3(Learner):
         if path:
             paid = self._mates[[c for c, _ in path]].any(axis=0)
             now = np.where(paid, 0.0, now)
-        return self._chooser(("tree", path), now, PathCosts(self.features, now))
+        return self._chooser(("tree", path), now, PathCosts(self.features, now), path)
 
-    def _chooser(self, key: tuple, now: np.ndarray, costs: PathCosts):
+    def _chooser(self, key: tuple, now: np.ndarray, costs: PathCosts, path=None, classes=None):
         """The choice function a tree step calls: the lookahead's choice under ``costs``,
         memoised under ``key`` (see :meth:`_cached`), greedy where it finds no gain."""
 
@@ -400,6 +405,8 @@ class CSID3(Learner):
                     g,
                     pref,
                     fallback=self._greedy(g, costs, candidates, pref),
+                    path=path,
+                    classes=classes,
                 ),
             )
 

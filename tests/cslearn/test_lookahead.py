@@ -5,16 +5,15 @@ import itertools
 import numpy as np
 import pytest
 
-from cslearn.domains.synthetic import optimal_tree_cost, parse_concept
+from cslearn.domains.synthetic import grid_domain, optimal_tree_cost, parse_concept
 from cslearn.errors import CSLearnError
 from cslearn.features import Feature, Kind
 from cslearn.framework import run_object
 from cslearn.learners import make_learner
 from cslearn.library import Example, Library
-from cslearn.lookahead import Lookahead, PathCosts, branch_gains
+from cslearn.lookahead import Lookahead, PathCosts, expand_wild
 from cslearn.probe import TableProbe
 from cslearn.runs import run_sequence
-from cslearn.tree import gains
 
 CONCEPT = parse_concept("(A and B) or (C and D)")
 
@@ -56,7 +55,7 @@ def test_lookahead_finds_the_optimal_tree_on_complete_data(costs):
         assert greedy == pytest.approx(20.625) and optimal == pytest.approx(16.125)
 
 
-def test_branch_gains_equal_gains_of_each_branch():
+def test_expand_wild_shares_the_examples_lacking_the_split():
     rng = np.random.default_rng(3)
     feats = [Feature(f"f{i}", Kind.NOMINAL) for i in range(5)]
     lib = Library(feats)
@@ -64,12 +63,87 @@ def test_branch_gains_equal_gains_of_each_branch():
         vals = {f.name: f"v{rng.integers(3)}" for f in feats if rng.random() < 0.7}
         lib.add(Example(vals, f"c{rng.integers(3)}"))
     idx = np.arange(len(lib))
-    cols = np.arange(5)
-    codes, n_v, h_v, g = branch_gains(lib, idx, 2, cols)
+    w = np.ones(idx.size)
+    codes, p, rows, ws, h, g, minority = expand_wild(lib, idx, w, np.array([2]), np.arange(5))[0]
+    col = lib.codes[:, 2]
+    lacking = np.flatnonzero(col < 0)
+    assert p.sum() == pytest.approx(1.0)
     for v, code in enumerate(codes):
-        sub = idx[lib.codes[idx, 2] == code]
-        assert n_v[v] == sub.size
-        np.testing.assert_allclose(g[v], gains(lib, sub, cols), atol=1e-12)
+        knowing = np.flatnonzero(col == code)
+        assert p[v] == pytest.approx(knowing.size / (col >= 0).sum())
+        # every example knowing the value, and every one lacking the feature (weight p_v)
+        assert set(rows[v]) == set(knowing) | set(lacking)
+        assert ws[v].sum() == pytest.approx(knowing.size + p[v] * lacking.size)
+    # the weights of every branch add up to the node's
+    assert sum(x.sum() for x in ws) == pytest.approx(idx.size)
+
+
+def test_refuted_examples_are_the_ones_a_fuller_example_contradicts():
+    feats = [Feature(n, Kind.BOOLEAN) for n in "ABC"]
+    lib = Library(feats)
+    search = Lookahead(lib, depth=2)
+    lib.add(Example({}, "n"))  # the first object: nothing measured
+    lib.add(Example({"C": True}, "p"))
+    assert list(search.refuted()) == [True, False]  # {} is contradicted by C = true: p
+    lib.add(Example({"C": True, "A": False}, "n"))  # contradicts C = true -> p
+    lib.add(Example({"A": True, "B": True}, "p"))
+    lib.add(Example({"A": True, "B": True}, "n"))  # a tie is no refutation
+    assert list(search.refuted()) == [True, True, False, False, False]
+    fresh = Lookahead(lib, depth=2)  # counted at once, the same
+    assert list(fresh.refuted()) == list(search.refuted())
+
+
+def test_lookahead_converges_to_the_optimum_on_its_own_partial_examples():
+    """Cell 0/4 of the synthetic grid, run 0 (A, B, C cost 1, D costs 37): greedy CS-ID3
+    converges to a tree of expected cost 20.625; with lookahead the tree CS-ID3 converges
+    to, over the partial examples it saved itself, has the optimal expected cost 16.125.
+    The first version of the search (counting only the examples that know a feature)
+    converged to 16.375 here and to 21.125 in run 2."""
+    domain = grid_domain(CONCEPT, 0, 4, np.random.default_rng([0, 0, 4, 0, 0]))
+    costs = {f.name: f.cost for f in domain.features}
+
+    def converged_tree(**params):
+        objects = np.random.default_rng([0, 0, 4, 0, 1])
+        learner = make_learner("cs-id3", domain.features, **params)
+        res = run_sequence(learner, lambda i: domain.probe(objects), window=100, max_objects=3000)
+        assert res.converged
+        return learner.tree()
+
+    optimal = domain.optimal_cost()
+    assert optimal == pytest.approx(16.125)
+    assert uniform_cost(converged_tree(), costs) == pytest.approx(20.625)
+    look = converged_tree(lookahead=2)
+    assert uniform_cost(look, costs) == pytest.approx(optimal)
+    assert uniform_error(look, {}) == 0.0
+
+
+def uniform_cost(node, costs):
+    """Expected cost of a tree over Boolean features with uniform values."""
+    if node.is_leaf:
+        return 0.0
+    total = costs[node.feature]
+    for v in (False, True):
+        total += 0.5 * uniform_cost(branch(node, v), costs)
+    return total
+
+
+def uniform_error(node, known):
+    """Fraction of the objects (uniform values of the concept's features) misclassified."""
+    if node.is_leaf:
+        free = [n for n in CONCEPT.names if n not in known]
+        wrong = 0
+        for bits in itertools.product([False, True], repeat=len(free)):
+            vals = {**known, **dict(zip(free, bits))}
+            wrong += ("positive" if CONCEPT.evaluate(vals) else "negative") != node.label
+        return wrong / 2 ** len(free)
+    return sum(0.5 * uniform_error(branch(node, v), {**known, node.feature: v}) for v in (0, 1))
+
+
+def branch(node, value):
+    for rep, child in node.branches.values():
+        if rep == bool(value):
+            return child
+    return node.unknown if node.unknown is not None else type(node)(label=node.label)
 
 
 def test_a_procedure_pays_once_and_moves_follow_the_path():
