@@ -19,7 +19,7 @@ an example lacking a feature of P is consistent with either value. Splitting S o
 example that knows F goes to its branch; one that lacks F goes to every branch, its
 weight shared by the branch frequencies p_v (the weights, among the examples of S that
 know F, of each value), as C4.5 shares a case with an unknown value; a share below
-:data:`MIN_WEIGHT` is dropped. Why: an example knows a feature only when its path
+:data:`MIN_SHARE` is not spread. Why: an example knows a feature only when its path
 measured it, so the examples that know F at a node are the ones the *current* tree sent
 through F. Counting only them (the first version of this module) confirms the current
 tree: a test put where it does not belong keeps the examples that would show it
@@ -102,8 +102,9 @@ MAX_LOOKAHEAD = 4
 MAX_ROLLOUT = 8  # tests of the greedy completion below the search's horizon
 #: weight fraction of a node's minority classes taken for outgrown rules (a leaf)
 NOISE = 0.10
-#: a rule lacking a split whose share of weight in a branch falls below this is dropped
-MIN_WEIGHT = 0.1
+#: a rule lacking a split goes only to the branches of at least this frequency (a
+#: numeric feature's many thin branches get none: bounded work)
+MIN_SHARE = 0.2
 #: (example, split, column) cells counted per decision; beyond, the entropy price stands
 #: in (about 40 ms of counting; ~12 expansions at 10^3 examples x 72 features, hundreds
 #: on the synthetic domain)
@@ -266,11 +267,9 @@ def expand_wild(
         for b, v in enumerate(present.tolist()):
             member = np.flatnonzero(col == v)
             wm = w[member]
-            if unknown.size:
-                share = w[unknown] * p[b]
-                keep = share >= MIN_WEIGHT  # a rule spread thinner is dropped (bounded work)
-                member = np.concatenate((member, unknown[keep]))
-                wm = np.concatenate((wm, share[keep]))
+            if unknown.size and p[b] >= MIN_SHARE:  # not over many thin branches
+                member = np.concatenate((member, unknown))
+                wm = np.concatenate((wm, w[unknown] * p[b]))
             rows_s.append(member)
             ws.append(wm)
             pair_row.append(member)
