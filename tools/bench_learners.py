@@ -26,7 +26,8 @@ three features each (a procedure pays once, as a D-Scan does), made at 12 sensin
 positions, and the probe offers ``cost_after`` with a moving cost between positions
 (seconds proportional to the distance on a ring), as the robot's does. Identification by
 distance, nearest fallback (the robot's CS-ID3). Reported: milliseconds per *decision*
-(one uncached search; mean and max over every search the objects caused) and per object.
+(one uncached search; mean and max over every search the objects caused; wall clock, and
+CPU time of the process) and per object.
 Target: at most 50 ms per decision at 10^3 examples x 72 features with K = 2.
 
 Usage: ``python tools/bench_learners.py [--sizes 100 1000 10000 100000] [--objects 20]``
@@ -178,8 +179,9 @@ class MovingProbe(TimedProbe):
         return m
 
 
-def lookahead_ms(n, k, objects, rng, warmup=5) -> tuple[float, float, float, int]:
-    """(mean ms per search, max ms per search, ms per object, searches) at n examples."""
+def lookahead_ms(n, k, objects, rng, warmup=5) -> tuple:
+    """(mean ms per search, max ms per search, ms per object, searches, mean CPU ms per
+    search, max CPU ms per search) at n examples (wall clock but for the last two)."""
     from cslearn.lookahead import Lookahead
 
     feats = robot_like_features()
@@ -190,14 +192,16 @@ def lookahead_ms(n, k, objects, rng, warmup=5) -> tuple[float, float, float, int
     for i in range(n):
         learner.library.add(Example(to_values(x[i], feats, mask[i]), LABELS[y[i]]))
     times: list[float] = []
+    cpu: list[float] = []
     real = Lookahead.choose
 
     def timed(self, *a, **kw):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         try:
             return real(self, *a, **kw)
         finally:
             times.append(time.perf_counter() - t)
+            cpu.append(time.process_time() - c)
 
     xt, yt = make_data(objects + warmup, feats, rng)
     Lookahead.choose = timed
@@ -205,6 +209,7 @@ def lookahead_ms(n, k, objects, rng, warmup=5) -> tuple[float, float, float, int
         for i in range(warmup):
             run_object(learner, MovingProbe(feats, to_values(xt[i], feats), LABELS[yt[i]], LABELS))
         times.clear()
+        cpu.clear()
         TimedProbe.spent = 0.0
         start = time.perf_counter()
         for i in range(warmup, warmup + objects):
@@ -214,12 +219,14 @@ def lookahead_ms(n, k, objects, rng, warmup=5) -> tuple[float, float, float, int
     finally:
         Lookahead.choose = real
     if not times:
-        return 0.0, 0.0, 1000.0 * total / objects, 0
+        return 0.0, 0.0, 1000.0 * total / objects, 0, 0.0, 0.0
     return (
         1000.0 * float(np.mean(times)),
         1000.0 * float(np.max(times)),
         1000.0 * total / objects,
         len(times),
+        1000.0 * float(np.mean(cpu)),
+        1000.0 * float(np.max(cpu)),
     )
 
 
@@ -238,14 +245,16 @@ def main(argv=None) -> int:
     if args.lookahead:
         print(
             f"{'examples':>9} {'lookahead':>9} {'ms/decision':>12} {'max ms':>8} "
-            f"{'ms/object':>10} {'decisions':>10}"
+            f"{'ms/object':>10} {'decisions':>10} {'CPU ms/dec.':>12} {'CPU max':>8}"
         )
         for n in args.lookahead_sizes:
             rng = np.random.default_rng([args.seed, n, 7])
-            mean, top, per_obj, count = lookahead_ms(n, args.lookahead, args.objects, rng)
+            mean, top, per_obj, count, cpu, cpu_top = lookahead_ms(
+                n, args.lookahead, args.objects, rng
+            )
             print(
                 f"{n:>9} {args.lookahead:>9} {mean:>12.1f} {top:>8.1f} {per_obj:>10.1f} "
-                f"{count:>10}",
+                f"{count:>10} {cpu:>12.1f} {cpu_top:>8.1f}",
                 flush=True,
             )
         if args.only_lookahead:
