@@ -97,8 +97,8 @@ def test_lookahead_converges_to_the_optimum_on_its_own_partial_examples():
     """Cell 0/4 of the synthetic grid, run 0 (A, B, C cost 1, D costs 37): greedy CS-ID3
     converges to a tree of expected cost 20.625; with lookahead the tree CS-ID3 converges
     to, over the partial examples it saved itself, has the optimal expected cost 16.125.
-    The first version of the search (counting only the examples that know a feature)
-    converged to 16.375 here and to 21.125 in run 2."""
+    (The first version of the search, counting only the examples that know a feature,
+    reached the optimum in this run too, and 21.125 in run 2.)"""
     domain = grid_domain(CONCEPT, 0, 4, np.random.default_rng([0, 0, 4, 0, 0]))
     costs = {f.name: f.cost for f in domain.features}
 
@@ -115,6 +115,22 @@ def test_lookahead_converges_to_the_optimum_on_its_own_partial_examples():
     look = converged_tree(lookahead=2)
     assert uniform_cost(look, costs) == pytest.approx(optimal)
     assert uniform_error(look, {}) == 0.0
+
+
+def test_lookahead_is_not_confirmed_by_the_examples_its_own_tree_measured():
+    """Cell 0/4, run 2 (A, B, C cost 1, D 37): the first version of the search tested D
+    before C under B = A = false (16 examples there knew D and not C) and converged at
+    21.125; greedy converges at 20.625. Read as rules, the library lets lookahead find
+    16.375 (the optimum is 16.125)."""
+    domain = grid_domain(CONCEPT, 0, 4, np.random.default_rng([0, 0, 4, 2, 0]))
+    costs = {f.name: f.cost for f in domain.features}
+    objects = np.random.default_rng([0, 0, 4, 2, 1])
+    learner = make_learner("cs-id3", domain.features, lookahead=2)
+    res = run_sequence(learner, lambda i: domain.probe(objects), window=100, max_objects=3000)
+    assert res.converged
+    tree = learner.tree()
+    assert uniform_error(tree, {}) == 0.0
+    assert uniform_cost(tree, costs) <= 1.02 * domain.optimal_cost()
 
 
 def uniform_cost(node, costs):
