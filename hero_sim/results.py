@@ -143,6 +143,20 @@ def document(
     return doc
 
 
+#: Keys of a result document that vary from run to run (wall and CPU time), not results.
+TIMING_KEYS = frozenset({"wall_seconds", "timing", "seconds"})
+
+
+def without_timing(doc):
+    """``doc`` with every :data:`TIMING_KEYS` entry removed, at any depth: what two runs
+    with the same seed must agree on (the regression documents are compared so)."""
+    if isinstance(doc, Mapping):
+        return {k: without_timing(v) for k, v in doc.items() if k not in TIMING_KEYS}
+    if isinstance(doc, list):
+        return [without_timing(v) for v in doc]
+    return doc
+
+
 def to_json_text(doc: Mapping) -> str:
     """The document as the JSON text every writer uses (no NaN, numpy scalars as numbers)."""
     return json.dumps(doc, indent=1, allow_nan=False, default=jsonable) + "\n"

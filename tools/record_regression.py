@@ -15,19 +15,10 @@ import sys
 from pathlib import Path
 
 import hero_sim
-from hero_sim.results import to_json_text
+from hero_sim.results import to_json_text, without_timing
 
 OUT = Path(__file__).resolve().parents[1] / "tests" / "data" / "regression"
 NAMES = ("simple_example", "synthetic_costs", "quickstart")
-TIMING = {"wall_seconds", "timing", "seconds"}
-
-
-def without_timing(x):
-    if isinstance(x, dict):
-        return {k: without_timing(v) for k, v in x.items() if k not in TIMING}
-    if isinstance(x, list):
-        return [without_timing(v) for v in x]
-    return x
 
 
 def main() -> None:

@@ -10,17 +10,9 @@ from pathlib import Path
 import pytest
 
 import hero_sim
+from hero_sim.results import without_timing
 
 RECORDED = Path(__file__).resolve().parents[2] / "data" / "regression"
-TIMING = {"wall_seconds", "timing", "seconds"}
-
-
-def without_timing(x):
-    if isinstance(x, dict):
-        return {k: without_timing(v) for k, v in x.items() if k not in TIMING}
-    if isinstance(x, list):
-        return [without_timing(v) for v in x]
-    return x
 
 
 def recorded(name: str) -> dict:
