@@ -21,15 +21,25 @@ OUT = Path(__file__).resolve().parents[1] / "tests" / "data" / "regression"
 NAMES = ("simple_example", "synthetic_costs", "quickstart")
 
 
-def main() -> None:
-    for name in sys.argv[1:] or NAMES:
+def main() -> int:
+    names = sys.argv[1:] or NAMES
+    unknown = [n for n in names if n not in NAMES]
+    if unknown:
+        print(
+            f"record_regression: {', '.join(unknown)}: not a regression document; "
+            f"valid: {', '.join(NAMES)} (none: all three)",
+            file=sys.stderr,
+        )
+        return 2
+    for name in names:
         result = hero_sim.run_scenario(hero_sim.load_scenario(name))
         doc = without_timing(json.loads(to_json_text(result.to_json())))
         text = json.dumps(doc, sort_keys=True).encode()
         # mtime=0: the same document gives the same bytes, so git sees real changes only.
         (OUT / f"{name}.json.gz").write_bytes(gzip.compress(text, mtime=0))
         print(f"recorded {OUT / (name + '.json.gz')}")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
