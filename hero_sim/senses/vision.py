@@ -281,9 +281,16 @@ def take_image(model, data, center_xy, half: float, pitch: float, rng=None) -> I
     """
     origin = np.array([center_xy[0], center_xy[1], CEILING_Z])
     x0, y0, n, floor = _grid(center_xy, half, pitch)
-    heights, hit_xy, valid = _cast(model, data, origin, floor, CAMERA_GROUPS, rng)
     key = (round(center_xy[0], 9), round(center_xy[1], 9), round(half, 9), pitch)
     background = _scenery(model, data, origin, floor, key)
+    return _segmented(model, data, origin, (x0, y0, n, floor), pitch, background, rng)
+
+
+def _segmented(model, data, origin, grid, pitch: float, background, rng) -> Image:
+    """The labelled depth image of ``grid`` (:func:`_grid`'s ``x0, y0, n, floor``) seen
+    from ``origin``, raised pixels judged against ``background``'s heights."""
+    x0, y0, n, floor = grid
+    heights, hit_xy, valid = _cast(model, data, origin, floor, CAMERA_GROUPS, rng)
     raised = (valid & (heights > background + RAISED_Z)).reshape(n, n)
     image = Image(
         heights.reshape(n, n),
@@ -360,21 +367,10 @@ def _silhouette(model, data, room: Image, rng) -> tuple[Silhouette, Image]:
     half = float(max(hi - lo)) / 2
     origin = np.array([mid[0], mid[1], CEILING_Z])
     x0, y0, n, floor = _grid(mid, half, MID_PIXEL)
-    heights, hit_xy, valid = _cast(model, data, origin, floor, CAMERA_GROUPS, rng)
+    # The window moves with the object: its background is cast afresh, not cached.
     background = _cast(model, data, origin, floor, SCENERY_GROUPS)[0]
-    raised = (valid & (heights > background + RAISED_Z)).reshape(n, n)
-    window = Image(
-        heights.reshape(n, n),
-        np.zeros((n, n), np.uint8),
-        x0,
-        y0,
-        MID_PIXEL,
-        hit_xy.reshape(n, n, 2),
-        valid.reshape(n, n),
-    )
-    labels = segment(raised, window, _robot_pose(model, data))
-    window = replace(window, labels=labels)
-    inside = ndimage.binary_fill_holes(labels == OBJECT)
+    window = _segmented(model, data, origin, (x0, y0, n, floor), MID_PIXEL, background, rng)
+    inside = ndimage.binary_fill_holes(window.labels == OBJECT)
     if not inside.any():
         raise SimulationError("overhead vision lost the object in its close-up window")
 
@@ -402,7 +398,7 @@ def _silhouette(model, data, room: Image, rng) -> tuple[Silhouette, Image]:
 
     # The fine mask and heights: interior window pixels repeated, edge pixels re-cast.
     fine = np.kron(inside & ~band, np.ones((s, s), bool))
-    fine_h = np.kron(heights.reshape(n, n), np.ones((s, s)))
+    fine_h = np.kron(window.heights, np.ones((s, s)))
     fr = (rows[:, None, None] * s + np.arange(s)[None, :, None]).repeat(s, 2).ravel()
     fc = (cols[:, None, None] * s + np.arange(s)[None, None, :]).repeat(s, 1).ravel()
     fine[fr, fc] = sub_raised
