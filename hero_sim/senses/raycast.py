@@ -379,19 +379,28 @@ def multi_ray(
     """
     origin = np.asarray(origin, dtype=float)
     dirs = np.asarray(dirs, dtype=float).reshape(-1, 3)
-    name = resolve_engine(engine)
-    if name == "embree":
-        c = caster(model, geomgroup, flg_static, bodyexclude)
-        if not c.unsupported:
-            return _embree_cast(
-                c, model, data, origin, dirs, geomgroup, flg_static, bodyexclude, cutoff
-            )
-        _warn_once(
-            f"unsupported:{id(c)}",
-            "the Embree ray engine cannot represent geoms "
-            f"{', '.join(c.unsupported)} exactly; their scene is cast with mj_multiRay",
+    c = _embree_caster(model, geomgroup, flg_static, bodyexclude, resolve_engine(engine))
+    if c is not None:
+        return _embree_cast(
+            c, model, data, origin, dirs, geomgroup, flg_static, bodyexclude, cutoff
         )
     return _mj_multi_ray(model, data, origin, dirs, geomgroup, flg_static, bodyexclude, cutoff)
+
+
+def _embree_caster(model, geomgroup, flg_static, bodyexclude, name: str):
+    """The Embree scene to cast with, or None for ``mj_multiRay``: the engine is
+    "mujoco", or the scene has geoms Embree cannot represent exactly (said once)."""
+    if name != "embree":
+        return None
+    c = caster(model, geomgroup, flg_static, bodyexclude)
+    if not c.unsupported:
+        return c
+    _warn_once(
+        f"unsupported:{id(c)}",
+        "the Embree ray engine cannot represent geoms "
+        f"{', '.join(c.unsupported)} exactly; their scene is cast with mj_multiRay",
+    )
+    return None
 
 
 def cast_rays(
@@ -412,12 +421,12 @@ def cast_rays(
     origins = np.asarray(origins, dtype=float).reshape(-1, 3)
     dirs = np.asarray(dirs, dtype=float).reshape(-1, 3)
     name = resolve_engine(engine)
-    if name == "embree":
-        c = caster(model, geomgroup, flg_static, bodyexclude)
-        if not c.unsupported:
-            return _embree_cast(
-                c, model, data, origins, dirs, geomgroup, flg_static, bodyexclude, cutoff
-            )
+    c = _embree_caster(model, geomgroup, flg_static, bodyexclude, name)
+    if c is not None:
+        return _embree_cast(
+            c, model, data, origins, dirs, geomgroup, flg_static, bodyexclude, cutoff
+        )
+    name = "mujoco"  # no usable Embree scene: each run of rays below goes to mj_multiRay
     n = len(dirs)
     out = Hits(np.empty(n, np.int32), np.empty(n), np.empty((n, 3)), np.empty(n))
     if n == 0:
