@@ -24,17 +24,19 @@ import collections
 import json
 import sys
 
+from hero_sim.task.classes import NO_GRAB, parse_grasp_label
+
 
 def procedure_of(label: str | None) -> str:
-    return (label or "none").split("@")[0]
+    return parse_grasp_label(label)[0] if label else "none"
 
 
 def kind_of(obj: dict) -> str:
     predicted, correct = obj.get("predicted"), obj.get("correct")
     if procedure_of(predicted) != procedure_of(correct):
         return "procedure"
-    if predicted != correct and "*" not in (predicted or ""):
-        return "approach"
+    if predicted != correct and parse_grasp_label(predicted)[1] is not None:
+        return "approach"  # "*" would have let the robot pick any approach
     return "execution"
 
 
@@ -71,7 +73,7 @@ def main() -> int:
             kind = kind_of(obj)
             kinds[kind] += 1
             grasps = obj.get("grasps") or []
-            if procedure_of(obj.get("predicted")) == "No-Grab":
+            if procedure_of(obj.get("predicted")) == NO_GRAB:
                 cause = "No-Grab predicted (a grasp picked it up)"
             else:
                 cause = grasps[0]["cause"] if grasps else "no grasp executed"
