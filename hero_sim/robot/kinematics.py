@@ -13,6 +13,7 @@ because the pitch joints turn about +y.
 
 from __future__ import annotations
 
+import collections
 import functools
 import math
 from dataclasses import dataclass
@@ -29,6 +30,13 @@ _REACHES = (0.30, 0.36, 0.42, 0.48, 0.54, 0.60, 0.24, 0.18, 0.12)
 #: Bounding boxes within this much (m) of a limit are taken as across it: the batched
 #: box test (:meth:`Clearance.close`) rounds differently from the one-pose test.
 _SLACK_M = 1e-9
+#: A clearance measurement of a pose that may be slid (Clearance.distance) looks this
+#: much (m) beyond the distance asked about, so that the next poses need not be measured.
+_CERTIFY_M = 0.05
+#: Kept in hand against the distance routine's tolerance when proving a pose clear (m).
+_CERTIFY_TOLERANCE_M = 1e-4
+#: How many robot shapes' last measurements Clearance.distance keeps.
+_SHAPES_KEPT = 16
 
 ARM_JOINTS = ("shoulder_yaw", "shoulder_pitch", "elbow", "wrist_pitch", "wrist_roll")
 BASE_JOINTS = ("base_x", "base_y", "base_yaw")
@@ -96,11 +104,21 @@ class Clearance:
         self.model = model
         self.pairs = np.array(pairs, dtype=np.int64).reshape(-1, 2)
         self.geoms = np.array(sorted({g for p in pairs for g in p}), dtype=np.int64)
+        self._pair_list = [(int(a), int(b)) for a, b in pairs]
         self._slot = {int(g): i for i, g in enumerate(self.geoms)}
         self._pa = np.array([self._slot[int(a)] for a, _ in pairs], dtype=np.int64)
         self._pb = np.array([self._slot[int(b)] for _, b in pairs], dtype=np.int64)
         aabb = model.geom_aabb[self.geoms]
         self._aabb_c, self._aabb_h = aabb[:, :3].copy(), aabb[:, 3:].copy()
+        # Scene geoms that can move (not welded to the world): where they stand tells
+        # whether a measurement still describes the scene.
+        weld = model.body_weldid
+        movable = [g for g in self.geoms if int(body[g]) not in robot and weld[body[g]]]
+        self._scene_moving = np.array(movable, dtype=np.int64)
+        # The last measurement of each recent robot shape that a later pose of that shape
+        # may be proved clear from (distance): a pose that fails the margin is tried from
+        # other wrist reaches, so a sonar line alternates between shapes.
+        self._measured: collections.OrderedDict = collections.OrderedDict()
         # For many poses at once (Robot.sonar_poses): robot geoms against scene geoms,
         # for the clearance (the pairs above) and for contact (those and the explicit
         # <pair>s, all that mj_collision may report between the robot and the rest).
@@ -176,26 +194,72 @@ class Clearance:
             out[pose[hit]] = True
         return out
 
-    def distance(self, data: mujoco.MjData, within: float = POSE_MARGIN_M) -> float:
+    def distance(
+        self, data: mujoco.MjData, within: float = POSE_MARGIN_M, shape=None, at=None
+    ) -> float:
         """The smallest robot-to-scene distance (m) after the last kinematics, capped at
         ``within`` (pairs farther apart than that are not measured); negative values
-        are penetration depths."""
+        are penetration depths.
+
+        ``shape`` and ``at`` let most pairs be proved clear from the last pose measured
+        instead of measured again: ``shape`` is anything that fixes the robot's
+        configuration up to a sideways shift of the base (its heading and joint angles,
+        compared exactly), ``at`` that shift (the base's ``(x, y)``, m). A robot that
+        only slid ``d`` metres in a scene that stood still cannot have come more than
+        ``d`` closer to anything, so a pair whose last lower bound, less ``d``, still
+        clears ``within`` would measure at least ``within``: only the other pairs are
+        measured, and the answer is what measuring them all would return. A sonar line
+        slides the base a few millimetres per ping with the arm unchanged, so most of
+        its poses measure one pair or none. Pairs are measured :data:`_CERTIFY_M`
+        beyond ``within`` to make that possible.
+        """
         g = self.geoms
         if not len(g):
             return within
+        m = self.model
+        last = self._measured.get(shape) if shape is not None else None
+        if last is not None and last[0] is data and last[4] == self._scene_where(data):
+            reach = within + _CERTIFY_M
+            lower = last[3] - math.hypot(at[0] - last[2][0], at[1] - last[2][1])
+            best = reach
+            pairs = self._pair_list
+            for k in np.flatnonzero(lower < within + _CERTIFY_TOLERANCE_M).tolist():
+                a, b = pairs[k]
+                dist = mujoco.mj_geomDistance(m, data, a, b, reach, None)
+                lower[k] = dist
+                if dist < best:
+                    best = float(dist)
+            self._measured[shape] = (data, shape, (float(at[0]), float(at[1])), lower, last[4])
+            return min(best, within)
+        reach = within + _CERTIFY_M if shape is not None else within
         xmat = data.geom_xmat[g].reshape(-1, 3, 3)
         centre = data.geom_xpos[g] + np.einsum("nij,nj->ni", xmat, self._aabb_c)
         half = np.einsum("nij,nj->ni", np.abs(xmat), self._aabb_h)
         gap = np.abs(centre[self._pa] - centre[self._pb]) - half[self._pa] - half[self._pb]
-        near = np.flatnonzero((gap < within).all(axis=1))
-        best = within
-        m = self.model
+        near = np.flatnonzero((gap < reach).all(axis=1))
+        best = reach
+        if shape is not None:
+            # Boxes apart along an axis bound the pair's distance from below.
+            lower = gap.max(axis=1)
         for k in near:
             a, b = self.pairs[k]
-            dist = mujoco.mj_geomDistance(m, data, int(a), int(b), within, None)
+            dist = mujoco.mj_geomDistance(m, data, int(a), int(b), reach, None)
+            if shape is not None:
+                lower[k] = dist
             if dist < best:
                 best = float(dist)
-        return best
+        if shape is not None:
+            scene = self._scene_where(data)
+            self._measured[shape] = (data, shape, (float(at[0]), float(at[1])), lower, scene)
+            self._measured.move_to_end(shape)
+            if len(self._measured) > _SHAPES_KEPT:
+                self._measured.popitem(last=False)
+        return min(best, within)
+
+    def _scene_where(self, data: mujoco.MjData) -> bytes:
+        """Where the scene geoms that can move stand now, to compare exactly."""
+        g = self._scene_moving
+        return data.geom_xpos[g].tobytes() + data.geom_xmat[g].tobytes()
 
 
 class Robot:
@@ -416,15 +480,19 @@ class Robot:
             the clearance.
         """
         ox, oy, oz, yaw, pitch, horizontal, longest = self._aim(origin, direction, heading)
-        tried = _REACHES if reach is None else (reach,)
-        reaches = dict.fromkeys(max(min(r, longest), 0.12) for r in tried)
+        reaches = self._reaches(longest) if reach is None else (max(min(reach, longest), 0.12),)
         best = None
         for reach in reaches:
             base, (q1, q2, q3), reachable = self._solve(ox, oy, oz, yaw, pitch, horizontal, reach)
             self.set_base_pose(*base)
             self.set_arm((0.0, q1, q2, q3, 0.0))
             mujoco.mj_kinematics(self.model, self.data)
-            clear = self.clearance.distance(self.data, self.margin) if check else self.margin
+            if check:
+                fingers = self.data.qpos[self._finger_q]
+                shape = (base[2], q1, q2, q3, float(fingers[0]), float(fingers[1]))
+                clear = self.clearance.distance(self.data, self.margin, shape, base)
+            else:
+                clear = self.margin
             ok = reachable and clear >= self.margin
             key = (reachable, clear)
             if best is None or key > best[0]:
@@ -447,6 +515,13 @@ class Robot:
             reachable=bool(reachable),
             reach=float(reach),
         )
+
+    @staticmethod
+    @functools.lru_cache(maxsize=64)
+    def _reaches(longest: float) -> tuple[float, ...]:
+        """The wrist reaches :meth:`pose_sonar` tries, in turn, where the arm reaches
+        ``longest`` m at most: :data:`_REACHES` within ``[0.12, longest]``, once each."""
+        return tuple(dict.fromkeys(max(min(r, longest), 0.12) for r in _REACHES))
 
     def _aim(self, origin, direction, heading):
         """The sonar pose's geometry: ``(ox, oy, oz, yaw, pitch, horizontal, longest)``:

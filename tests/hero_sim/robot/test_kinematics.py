@@ -126,6 +126,48 @@ def test_clearance_is_the_brute_force_distance(box_world):
     assert seen_close > 5  # the poses did reach into the box: the test could fail
 
 
+@pytest.mark.parametrize("seed", range(3))
+def test_slid_poses_get_the_measured_distance(box_world, seed):
+    """Clearance.distance with a shape (a sonar line sliding the base, the arm fixed)
+    answers most poses from the last measurement: the answer is still exactly what a
+    fresh measurement gives, along lines that pass within the margin of the box, after
+    the box was moved, and when the fingers moved."""
+    from hero_sim.robot.kinematics import POSE_MARGIN_M, Clearance, robot_body_ids
+
+    robot, m, d = box_world.robot, box_world.model, box_world.data
+    box_world.place_object()
+    fresh = Clearance(m, robot_body_ids(m))
+    rng = np.random.default_rng(seed)
+    answers, skipped = [], 0
+    for line in range(6):
+        if line == 3:  # the box moves: nothing measured before may be reused
+            box_world.place_object(0.02 * seed, -0.01, 7.0)
+        if line == 4:
+            robot.set_gripper(0.01, kinematic=True)
+        heading = rng.uniform(-math.pi, math.pi)
+        u = np.array([math.cos(heading), math.sin(heading)])
+        height = rng.uniform(0.2, 0.6)
+        for s in np.arange(-0.5, 0.5, 0.0025):
+            point = (s * u[0] + 1e-6, s * u[1], height)
+            base, (q1, q2, q3), _ = robot._solve(*point, heading, math.pi / 2, 0.0, 0.30)
+            robot.set_base_pose(*base)
+            robot.set_arm((0.0, q1, q2, q3, 0.0))
+            mujoco.mj_kinematics(m, d)
+            fingers = tuple(float(x) for x in d.qpos[robot._finger_q])
+            shape = (base[2], q1, q2, q3, *fingers)
+            before = dict(robot.clearance._measured)
+            got = robot.clearance.distance(d, POSE_MARGIN_M, shape, base)
+            skipped += before.get(shape) is not None
+            want = fresh.distance(d, POSE_MARGIN_M)
+            assert got == want, (line, s)
+            answers.append(want)
+    answers = np.array(answers)
+    # The lines passed both clear of the box and within the margin of it, and most
+    # poses were answered from an earlier measurement: the test could fail.
+    assert (answers < POSE_MARGIN_M).sum() > 10 and (answers == POSE_MARGIN_M).sum() > 100
+    assert skipped > 0.8 * len(answers)
+
+
 def _one_at_a_time(robot, origins, directions, heading, targets):
     """What Robot.sonar_poses must equal: pose_sonar per pose, then the pose taken at the
     target from the planned reach, then MuJoCo's collision pass on it."""
