@@ -110,11 +110,16 @@ class Clearance:
         self._pb = np.array([self._slot[int(b)] for _, b in pairs], dtype=np.int64)
         aabb = model.geom_aabb[self.geoms]
         self._aabb_c, self._aabb_h = aabb[:, :3].copy(), aabb[:, 3:].copy()
-        # Scene geoms that can move (not welded to the world): where they stand tells
+        # Scene bodies that can move (not welded to the world): where they stand tells
         # whether a measurement still describes the scene.
         weld = model.body_weldid
-        movable = [g for g in self.geoms if int(body[g]) not in robot and weld[body[g]]]
-        self._scene_moving = np.array(movable, dtype=np.int64)
+        movable = sorted(
+            {int(body[g]) for g in self.geoms if int(body[g]) not in robot and weld[body[g]]}
+        )
+        if movable and movable == list(range(movable[0], movable[-1] + 1)):
+            self._scene_moving = slice(movable[0], movable[-1] + 1)  # a view, no copy
+        else:
+            self._scene_moving = np.array(movable, dtype=np.int64)
         # The last measurement of each recent robot shape that a later pose of that shape
         # may be proved clear from (distance): a pose that fails the margin is tried from
         # other wrist reaches, so a sonar line alternates between shapes.
@@ -257,9 +262,9 @@ class Clearance:
         return min(best, within)
 
     def _scene_where(self, data: mujoco.MjData) -> bytes:
-        """Where the scene geoms that can move stand now, to compare exactly."""
-        g = self._scene_moving
-        return data.geom_xpos[g].tobytes() + data.geom_xmat[g].tobytes()
+        """Where the scene's bodies that can move stand now, to compare exactly."""
+        b = self._scene_moving
+        return data.xpos[b].tobytes() + data.xquat[b].tobytes()
 
 
 class Robot:

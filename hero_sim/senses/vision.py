@@ -59,6 +59,8 @@ import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from scipy import ndimage
+from scipy.spatial import ConvexHull, QhullError
 
 from hero_sim.errors import SimulationError
 from hero_sim.units import in_to_m
@@ -312,8 +314,6 @@ def segment(raised: np.ndarray, image: Image, robot) -> np.ndarray:
         image: the image (for pixel positions).
         robot: ``(x, y, yaw)`` of the robot base, or None when there is no robot.
     """
-    from scipy import ndimage
-
     blobs, count = ndimage.label(raised, structure=np.ones((3, 3), bool))
     labels = np.zeros(raised.shape, np.uint8)
     if count == 0:
@@ -358,8 +358,6 @@ class Silhouette:
 
 def _silhouette(model, data, room: Image, rng) -> tuple[Silhouette, Image]:
     """The window around the room image's object blob, segmented and edge-refined."""
-    from scipy import ndimage
-
     xy = room.hit_xy[room.labels == OBJECT]
     margin = room.pitch + FINE_MARGIN
     lo, hi = xy.min(0) - margin, xy.max(0) + margin
@@ -426,8 +424,6 @@ def _silhouette(model, data, room: Image, rng) -> tuple[Silhouette, Image]:
 
 def _hull(points: np.ndarray) -> np.ndarray:
     """Vertices of the convex hull of ``points`` (counter-clockwise), or the points."""
-    from scipy.spatial import ConvexHull, QhullError
-
     if len(points) < 3:
         return points
     try:
