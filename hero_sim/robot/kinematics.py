@@ -81,6 +81,22 @@ class SonarPose:
     reach: float = 0.30
 
 
+class _Measured:
+    """A clearance measurement that later poses of the same robot shape are judged from
+    (:meth:`Clearance.distance`): per pair, a lower bound on its distance at ``anchor``
+    (the base's ``(x, y)``), and the scene's pose then."""
+
+    __slots__ = ("data", "anchor", "lower", "scene")
+
+    def __init__(self, data, anchor, lower, scene):
+        self.data, self.lower, self.scene = data, lower, scene
+        self.anchor = (float(anchor[0]), float(anchor[1]))
+
+    def slide(self, at) -> float:
+        """How far (m) the base slid from the anchor to ``at``."""
+        return math.hypot(at[0] - self.anchor[0], at[1] - self.anchor[1])
+
+
 class Clearance:
     """How close the robot's collision geoms come to the object's and the world's.
 
@@ -222,10 +238,10 @@ class Clearance:
         if not len(g):
             return within
         m = self.model
-        last = self._measured.get(shape) if shape is not None else None
-        if last is not None and last[0] is data and last[4] == self._scene_where(data):
+        last = self._last_of(data, shape)
+        if last is not None:
             reach = within + _CERTIFY_M
-            lower = last[3] - math.hypot(at[0] - last[2][0], at[1] - last[2][1])
+            lower = last.lower - last.slide(at)
             best = reach
             pairs = self._pair_list
             for k in np.flatnonzero(lower < within + _CERTIFY_TOLERANCE_M).tolist():
@@ -234,7 +250,7 @@ class Clearance:
                 lower[k] = dist
                 if dist < best:
                     best = float(dist)
-            self._measured[shape] = (data, shape, (float(at[0]), float(at[1])), lower, last[4])
+            self._measured[shape] = _Measured(data, at, lower, last.scene)
             return min(best, within)
         reach = within + _CERTIFY_M if shape is not None else within
         xmat = data.geom_xmat[g].reshape(-1, 3, 3)
@@ -255,11 +271,18 @@ class Clearance:
                 best = float(dist)
         if shape is not None:
             scene = self._scene_where(data)
-            self._measured[shape] = (data, shape, (float(at[0]), float(at[1])), lower, scene)
+            self._measured[shape] = _Measured(data, at, lower, scene)
             self._measured.move_to_end(shape)
             if len(self._measured) > _SHAPES_KEPT:
                 self._measured.popitem(last=False)
         return min(best, within)
+
+    def _last_of(self, data: mujoco.MjData, shape):
+        """The last measurement of ``shape`` in ``data``, if the scene has not moved since."""
+        last = self._measured.get(shape) if shape is not None else None
+        if last is None or last.data is not data or last.scene != self._scene_where(data):
+            return None
+        return last
 
     def _scene_where(self, data: mujoco.MjData) -> bytes:
         """Where the scene's bodies that can move stand now, to compare exactly."""
@@ -493,8 +516,15 @@ class Robot:
             self.set_arm((0.0, q1, q2, q3, 0.0))
             mujoco.mj_kinematics(self.model, self.data)
             if check:
-                fingers = self.data.qpos[self._finger_q]
-                shape = (base[2], q1, q2, q3, float(fingers[0]), float(fingers[1]))
+                q = self.data.qpos
+                shape = (
+                    base[2],
+                    q1,
+                    q2,
+                    q3,
+                    float(q[self._finger_q[0]]),
+                    float(q[self._finger_q[1]]),
+                )
                 clear = self.clearance.distance(self.data, self.margin, shape, base)
             else:
                 clear = self.margin
