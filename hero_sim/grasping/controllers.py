@@ -244,7 +244,8 @@ def sonar_profile(
     geomid = np.array([-1], dtype=np.int32)
     if height is None:
         height = look_height(world, sighting, theta_deg, error, pivot)
-    for i, si in enumerate(s):
+    points = []
+    for si in s:
         # A hair off the line keeps rays off mesh edges (rays through vertices can miss).
         point = (
             center[0] + si * u[0] + offset * v[0] + 1.1e-6,
@@ -253,10 +254,14 @@ def sonar_profile(
         )
         if error is not None and not error.is_zero:
             point = _displaced(point, error, pivot)
-        pose = robot.pose_sonar(point, _DOWN, heading=heading)
-        dist = mujoco.mj_ray(m, d, pose.origin, pose.direction, SONAR_GROUPS, 1, -1, geomid)
+        points.append(point)
+    # The rays meet only the floor, room and object (never the robot), so they can be
+    # cast after the arm has visited every point.
+    origins, beams, _ = robot.sonar_down_line(points, heading)
+    for i in range(len(points)):
+        dist = mujoco.mj_ray(m, d, origins[i], beams[i], SONAR_GROUPS, 1, -1, geomid)
         if dist >= 0:
-            z[i] = pose.origin[2] + pose.direction[2] * dist
+            z[i] = origins[i][2] + beams[i][2] * dist
     return Profile(s=s, z=np.maximum(z, 0.0))
 
 
@@ -273,14 +278,17 @@ def look_height(world, sighting, theta_deg: float, error=None, pivot=None) -> fl
     geomid = np.array([-1], dtype=np.int32)
     ceiling = robot.sonar_ceiling(robot.preferred_reach)
     height = PROFILE_HEIGHT
+    points = []
     for si in s[:: max(1, int(0.0254 / PROFILE_STEP))]:
         point = (center[0] + si * u[0] + 1.1e-6, center[1] + si * u[1] + 0.7e-6, ceiling)
         if error is not None and not error.is_zero:
             point = _displaced(point, error, pivot)
-        pose = robot.pose_sonar(point, _DOWN, heading=heading)
-        dist = mujoco.mj_ray(m, d, pose.origin, pose.direction, SONAR_GROUPS, 1, -1, geomid)
+        points.append(point)
+    origins, beams, _ = robot.sonar_down_line(points, heading)
+    for i in range(len(points)):
+        dist = mujoco.mj_ray(m, d, origins[i], beams[i], SONAR_GROUPS, 1, -1, geomid)
         if dist >= 0:
-            height = max(height, pose.origin[2] - dist + 0.15)
+            height = max(height, origins[i][2] - dist + 0.15)
     return float(height)
 
 

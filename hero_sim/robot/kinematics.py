@@ -41,6 +41,7 @@ _SHAPES_KEPT = 16
 ARM_JOINTS = ("shoulder_yaw", "shoulder_pitch", "elbow", "wrist_pitch", "wrist_roll")
 BASE_JOINTS = ("base_x", "base_y", "base_yaw")
 GRIPPER_OPEN = 0.0445  # metres per finger: 89 mm (3.5 in) between the pads
+_DOWN = (0.0, 0.0, -1.0)
 
 
 def robot_body_ids(model: mujoco.MjModel) -> list[int]:
@@ -509,9 +510,68 @@ class Robot:
         """
         ox, oy, oz, yaw, pitch, horizontal, longest = self._aim(origin, direction, heading)
         reaches = self._reaches(longest) if reach is None else (max(min(reach, longest), 0.12),)
-        best = None
+        arms = self._arms(oz, pitch, horizontal, reaches)
+        ok, base, clear, reachable, reach = self._place(ox, oy, yaw, arms, check)
+        xmat = self.data.site_xmat[self.sonar_site]
+        return SonarPose(
+            origin=self.data.site_xpos[self.sonar_site].copy(),
+            direction=np.array((xmat[2], xmat[5], xmat[8])),
+            ok=ok,
+            base=base,
+            clearance=float(clear),
+            reachable=bool(reachable),
+            reach=float(reach),
+        )
+
+    def sonar_down_line(self, points, heading: float):
+        """:meth:`pose_sonar` with the beam straight down for each of ``points`` (all at
+        one height), the base facing ``heading``: the poses of a wrist-sonar line scan.
+
+        The arm's joints for each wrist reach are solved once for the whole line (they
+        depend only on the height), so each point only places the base and checks the
+        clearance; the answers are :meth:`pose_sonar`'s, by construction (the same
+        arithmetic in the same order).
+
+        Returns:
+            ``(origins, directions, ok)``: (k, 3) where the sonar really is and where it
+            beams (the site's +z), and whether each pose is possible. The robot is left
+            in the last pose.
+        """
+        points = np.asarray(points, dtype=float).reshape(-1, 3)
+        origins, directions = np.empty_like(points), np.empty_like(points)
+        ok = np.zeros(len(points), dtype=bool)
+        if not len(points):
+            return origins, directions, ok
+        if np.any(points[:, 2] != points[0, 2]):
+            raise ValueError("sonar_down_line: the points must all be at one height")
+        _, _, oz, yaw, pitch, horizontal, longest = self._aim(points[0], _DOWN, heading)
+        arms = self._arms(oz, pitch, horizontal, self._reaches(longest))
+        site = self.data.site_xpos[self.sonar_site]
+        xmat = self.data.site_xmat[self.sonar_site]
+        for i, (ox, oy, _) in enumerate(points.tolist()):
+            ok[i] = self._place(ox, oy, yaw, arms, True)[0]
+            origins[i] = site
+            directions[i] = xmat[2], xmat[5], xmat[8]
+        return origins, directions, ok
+
+    def _arms(self, oz, pitch, horizontal, reaches):
+        """For each wrist reach: ``(reach, r, (q1, q2, q3), reachable)``, the sonar's
+        distance from the shoulder axis and the pitch joints for a sonar at height ``oz``."""
+        ls = self.tool_length["sonar"]
+        arms = []
         for reach in reaches:
-            base, (q1, q2, q3), reachable = self._solve(ox, oy, oz, yaw, pitch, horizontal, reach)
+            r = reach + ls * horizontal  # sonar distance from the shoulder axis, in plane
+            q, reachable = self._plane_ik(r, oz - self._shoulder[2], pitch, ls)
+            arms.append((reach, r, tuple(q), reachable))
+        return arms
+
+    def _place(self, ox, oy, yaw, arms, check: bool):
+        """Put the robot in the first of ``arms`` whose pose for a sonar at ``(ox, oy)``
+        is reachable and keeps the margin (else the clearest, ``ok`` False), then
+        ``mj_kinematics``. Returns ``(ok, base, clearance, reachable, reach)``."""
+        best = None
+        for reach, r, (q1, q2, q3), reachable in arms:
+            base = self._facing((ox, oy), yaw, r)
             self.set_base_pose(*base)
             self.set_arm((0.0, q1, q2, q3, 0.0))
             mujoco.mj_kinematics(self.model, self.data)
@@ -529,27 +589,16 @@ class Robot:
             else:
                 clear = self.margin
             ok = reachable and clear >= self.margin
+            if ok:
+                return True, base, clear, reachable, reach
             key = (reachable, clear)
             if best is None or key > best[0]:
                 best = (key, base, (q1, q2, q3), reach)
-            if ok:
-                break
-        else:
-            (reachable, clear), base, (q1, q2, q3), reach = best
-            self.set_base_pose(*base)
-            self.set_arm((0.0, q1, q2, q3, 0.0))
-            mujoco.mj_kinematics(self.model, self.data)
-            ok = False
-        xmat = self.data.site_xmat[self.sonar_site]
-        return SonarPose(
-            origin=self.data.site_xpos[self.sonar_site].copy(),
-            direction=np.array((xmat[2], xmat[5], xmat[8])),
-            ok=ok,
-            base=base,
-            clearance=float(clear),
-            reachable=bool(reachable),
-            reach=float(reach),
-        )
+        (reachable, clear), base, (q1, q2, q3), reach = best
+        self.set_base_pose(*base)
+        self.set_arm((0.0, q1, q2, q3, 0.0))
+        mujoco.mj_kinematics(self.model, self.data)
+        return False, base, clear, reachable, reach
 
     @staticmethod
     @functools.lru_cache(maxsize=64)
@@ -581,14 +630,6 @@ class Robot:
         max_r2 = (0.98 * self._reach) ** 2 - wz * wz
         longest = math.sqrt(max_r2) if max_r2 > 0.0 else 0.0
         return ox, oy, oz, yaw, pitch, horizontal, longest
-
-    def _solve(self, ox, oy, oz, yaw, pitch, horizontal, reach):
-        """Base pose, pitch joints and reachability of a sonar pose from one wrist reach."""
-        ls = self.tool_length["sonar"]
-        r = reach + ls * horizontal  # sonar distance from the shoulder axis, in plane
-        base = self._facing((ox, oy), yaw, r)
-        q, reachable = self._plane_ik(r, oz - self._shoulder[2], pitch, ls)
-        return base, q, reachable
 
     def _put(self, base, q) -> None:
         """Base and arm joints to ``base`` and ``(0, *q, 0)``, then ``mj_kinematics``: a

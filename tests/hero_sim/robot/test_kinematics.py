@@ -149,12 +149,9 @@ def test_slid_poses_get_the_measured_distance(box_world, seed):
         height = rng.uniform(0.2, 0.6)
         for s in np.arange(-0.5, 0.5, 0.0025):
             point = (s * u[0] + 1e-6, s * u[1], height)
-            base, (q1, q2, q3), _ = robot._solve(*point, heading, math.pi / 2, 0.0, 0.30)
-            robot.set_base_pose(*base)
-            robot.set_arm((0.0, q1, q2, q3, 0.0))
-            mujoco.mj_kinematics(m, d)
-            fingers = tuple(float(x) for x in d.qpos[robot._finger_q])
-            shape = (base[2], q1, q2, q3, *fingers)
+            pose = robot.pose_sonar(point, (0, 0, -1), heading, check=False, reach=0.30)
+            base = pose.base
+            shape = (base[2], *robot.arm_qpos[1:4], *(float(x) for x in d.qpos[robot._finger_q]))
             before = dict(robot.clearance._measured)
             got = robot.clearance.distance(d, POSE_MARGIN_M, shape, base)
             skipped += before.get(shape) is not None
@@ -166,6 +163,26 @@ def test_slid_poses_get_the_measured_distance(box_world, seed):
     # poses were answered from an earlier measurement: the test could fail.
     assert (answers < POSE_MARGIN_M).sum() > 10 and (answers == POSE_MARGIN_M).sum() > 100
     assert skipped > 0.8 * len(answers)
+
+
+@pytest.mark.parametrize("height", [0.25, 0.45, 0.62])
+def test_sonar_down_line_is_pose_sonar_point_by_point(box_world, height):
+    """A wrist-sonar line scan over the box (the chassis comes close, other wrist reaches
+    are needed, some heights are out of reach) gives pose_sonar's poses exactly."""
+    robot = box_world.robot
+    box_world.place_object()
+    heading = 2.1
+    u = np.array([math.cos(heading), math.sin(heading)])
+    points = [(s * u[0] + 1.1e-6, s * u[1] + 0.7e-6, height) for s in np.arange(-0.4, 0.4, 0.0025)]
+    origins, directions, ok = robot.sonar_down_line(points, heading)
+    reaches = set()
+    for i, p in enumerate(points):
+        pose = robot.pose_sonar(p, (0.0, 0.0, -1.0), heading=heading)
+        assert ok[i] == pose.ok
+        assert np.array_equal(origins[i], pose.origin)
+        assert np.array_equal(directions[i], pose.direction)
+        reaches.add(pose.reach)
+    assert len(reaches) > 1  # the line needed more than the first wrist reach
 
 
 def _one_at_a_time(robot, origins, directions, heading, targets):
