@@ -16,6 +16,11 @@ JSON (and a PNG plot when matplotlib is installed):
 * throughput: env steps per second on one core, with physics: per wall second and per
   second of the process's CPU time (which other jobs on the machine do not inflate).
 
+``--repeat N`` runs each agent N more times, each in a fresh process by itself (so no
+agent warms caches for another), checks that every repetition gives the same episodes,
+and adds the median and the best of the repetitions' steps per CPU second: on a shared
+machine whose speed swings, the best is the figure least inflated by other jobs.
+
 ``--replay`` runs CS-ID3 through the env on the replayed stream of the scenario's first
 run (order 0, start 0; training until convergence, then the test pass) and prints its
 figures beside the built-in runner's for the same run.
@@ -25,6 +30,10 @@ from __future__ import annotations
 
 import argparse
 import json
+import statistics
+import subprocess
+import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -94,6 +103,27 @@ def bench_agent(name: str, scenario, episodes: int, seed: int, error_cost: float
     }
 
 
+SPEED_KEYS = ("wall_seconds", "steps_per_second", "cpu_seconds", "steps_per_cpu_second")
+
+
+def repeated(name: str, args, times: int) -> list[dict]:
+    """``times`` runs of agent ``name`` alone, each in a fresh process (this script)."""
+    runs = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for i in range(times):
+            out = Path(tmp) / f"rep{i}"
+            cmd = [sys.executable, __file__, "--scenario", args.scenario, "--agents", name]
+            cmd += ["--episodes", str(args.episodes), "--seed", str(args.seed)]
+            cmd += ["--error-cost", str(args.error_cost), "--out", str(out), "--no-plot"]
+            subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+            runs.append(json.loads(out.with_suffix(".json").read_text())["agents"][0])
+    return runs
+
+
+def without_speed(r: dict) -> dict:
+    return {k: v for k, v in r.items() if k not in SPEED_KEYS}
+
+
 def replay(scenario, seed: int) -> dict:
     """CS-ID3 through the env on the first run's stream, beside the built-in run."""
     spec = plan_runs(scenario, ["cs-id3"], seed)[0]
@@ -135,6 +165,14 @@ def main() -> None:
     ap.add_argument("--error-cost", type=float, default=300.0)
     ap.add_argument("--out", default="runs/bench_env")
     ap.add_argument("--replay", action="store_true")
+    ap.add_argument(
+        "--repeat",
+        type=int,
+        default=0,
+        metavar="N",
+        help="run each agent N more times alone, each in a fresh process, for speed figures",
+    )
+    ap.add_argument("--no-plot", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
     scenario = load_scenario(args.scenario)
     out = Path(args.out)
@@ -164,8 +202,27 @@ def main() -> None:
         print(
             f"{name:8} {curve:40} {r['test_first_attempt_success']:>4}/{r['test_count']:<3} "
             f"{r['total_cost_with_errors']:>12.0f} {r['steps_per_second']:>8.1f} "
-            f"{r['steps_per_cpu_second']:>8.1f}"
+            f"{r['steps_per_cpu_second']:>8.1f}",
+            flush=True,
         )
+    if args.repeat > 0:
+        print(f"\nsteps per CPU second, each agent alone in a fresh process, {args.repeat} runs:")
+        for r in results:
+            runs = repeated(r["agent"], args, args.repeat)
+            rates = [x["steps_per_cpu_second"] for x in runs]
+            same = all(without_speed(x) == without_speed(r) for x in runs)
+            r["alone"] = {
+                "steps_per_cpu_second": rates,
+                "median": statistics.median(rates),
+                "best": max(rates),
+                "same_episodes": same,
+            }
+            print(
+                f"{r['agent']:8} median {statistics.median(rates):6.1f}  best {max(rates):6.1f}  "
+                f"(runs: {', '.join(f'{x:.1f}' for x in rates)}; "
+                f"{'the same episodes every run' if same else 'EPISODES DIFFER between runs'})",
+                flush=True,
+            )
     doc = {
         "scenario": scenario.name,
         "seed": args.seed,
@@ -175,6 +232,8 @@ def main() -> None:
     }
     out.with_suffix(".json").write_text(json.dumps(doc, indent=1))
     print(f"written: {out.with_suffix('.json')}")
+    if args.no_plot:
+        return
     try:
         import matplotlib
 
