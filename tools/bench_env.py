@@ -174,6 +174,8 @@ def main() -> None:
     )
     ap.add_argument("--no-plot", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
+    if args.replay and args.repeat:
+        ap.error("--repeat times the benchmark; --replay only compares figures")
     scenario = load_scenario(args.scenario)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -209,7 +211,7 @@ def main() -> None:
         print(f"\nsteps per CPU second, each agent alone in a fresh process, {args.repeat} runs:")
         for r in results:
             runs = repeated(r["agent"], args, args.repeat)
-            rates = [x["steps_per_cpu_second"] for x in runs]
+            rates = [x["steps_per_cpu_second"] or 0.0 for x in runs]
             same = all(without_speed(x) == without_speed(r) for x in runs)
             r["alone"] = {
                 "steps_per_cpu_second": rates,

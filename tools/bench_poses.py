@@ -65,8 +65,15 @@ def main() -> None:
     robot = world.robot
     above = (0.1, 0.0, 0.46)
     print("per pose (us):")
-    checked = per_call(lambda: robot.pose_sonar(above, (0, 0, -1), math.pi))
-    print(f"  pose_sonar, checked      {checked:7.1f}")
+
+    def fresh_pose():
+        robot.clearance._measured.clear()  # a pose that repeats no earlier measurement
+        return robot.pose_sonar(above, (0, 0, -1), math.pi)
+
+    print(f"  pose_sonar, checked      {per_call(fresh_pose):7.1f}")
+    slid = iter(np.linspace(-0.05, 0.05, 1_000_000))
+    along = per_call(lambda: robot.pose_sonar((next(slid), 0.0, 0.46), (0, 0, -1), math.pi))
+    print(f"  pose_sonar, along a line {along:7.1f}  (slid 0.1 um per call from the last)")
     print(
         f"  pose_sonar, unchecked    "
         f"{per_call(lambda: robot.pose_sonar(above, (0, 0, -1), math.pi, check=False)):7.1f}"

@@ -104,7 +104,8 @@ class Clearance:
     The geoms are those physics collides (MuJoCo collides a mesh as its convex hull, so a
     hollow object's collision geometry is its convex pieces, not its visual mesh). Pairs
     whose world bounding boxes, grown by the distance asked about, do not overlap are
-    skipped; the rest go to ``mj_geomDistance``. One check costs tens of microseconds.
+    skipped; the rest go to ``mj_geomDistance``. One check costs tens of microseconds, a
+    few when the pose only slid from one measured before (:meth:`distance`).
 
     Args:
         model: the compiled scene.
@@ -220,20 +221,21 @@ class Clearance:
         self, data: mujoco.MjData, within: float = POSE_MARGIN_M, shape=None, at=None
     ) -> float:
         """The smallest robot-to-scene distance (m) after the last kinematics, capped at
-        ``within`` (pairs farther apart than that are not measured); negative values
-        are penetration depths.
+        ``within``; negative values are penetration depths. The pairs measured are those
+        whose world bounding boxes come within ``within`` on every axis.
 
-        ``shape`` and ``at`` let most pairs be proved clear from the last pose measured
-        instead of measured again: ``shape`` is anything that fixes the robot's
-        configuration up to a sideways shift of the base (its heading and joint angles,
-        compared exactly), ``at`` that shift (the base's ``(x, y)``, m). A robot that
-        only slid ``d`` metres in a scene that stood still cannot have come more than
-        ``d`` closer to anything, so a pair whose last lower bound, less ``d``, still
-        clears ``within`` would measure at least ``within``: only the other pairs are
-        measured, and the answer is what measuring them all would return. A sonar line
-        slides the base a few millimetres per ping with the arm unchanged, so most of
-        its poses measure one pair or none. Pairs are measured :data:`_CERTIFY_M`
-        beyond ``within`` to make that possible.
+        ``shape`` and ``at`` let most pairs be passed over without even their boxes:
+        ``shape`` is anything that fixes the robot's configuration up to a sideways
+        shift of the base (its heading and joint angles, compared exactly), ``at`` that
+        shift (the base's ``(x, y)``, m). Each pair keeps a lower bound on its distance
+        (its boxes' gap, or what ``mj_geomDistance`` measured, looking up to
+        :data:`_CERTIFY_M` beyond ``within``). A robot that only slid ``d`` metres in a
+        scene that stood still cannot have come more than ``d`` closer to anything, and
+        neither can its boxes, so a pair whose bound less ``d`` still clears ``within``
+        would not have been measured: only the other pairs' boxes are looked at, and the
+        answer is the one without ``shape``. A sonar line slides the base a few
+        millimetres per ping with the arm unchanged, so most of its poses look at one
+        pair or none.
         """
         g = self.geoms
         if not len(g):
@@ -241,28 +243,35 @@ class Clearance:
         m = self.model
         last = self._last_of(data, shape)
         if last is not None:
-            reach = within + _CERTIFY_M
             lower = last.lower - last.slide(at)
-            best = reach
-            pairs = self._pair_list
-            for k in np.flatnonzero(lower < within + _CERTIFY_TOLERANCE_M).tolist():
-                a, b = pairs[k]
-                dist = mujoco.mj_geomDistance(m, data, a, b, reach, None)
-                lower[k] = dist
-                if dist < best:
-                    best = float(dist)
+            best = within
+            todo = np.flatnonzero(lower < within + _CERTIFY_TOLERANCE_M)
+            if len(todo):
+                gap = self._gaps(data, todo)
+                reach = within + _CERTIFY_M
+                pairs = self._pair_list
+                for k, near, apart in zip(
+                    todo.tolist(), (gap < within).all(axis=1).tolist(), gap.max(axis=1)
+                ):
+                    if not near:
+                        lower[k] = apart  # the boxes prove it, as without a shape
+                        continue
+                    a, b = pairs[k]
+                    dist = mujoco.mj_geomDistance(m, data, a, b, reach, None)
+                    lower[k] = dist
+                    if dist < best:
+                        best = float(dist)
             self._measured[shape] = _Measured(data, at, lower, last.scene)
-            return min(best, within)
+            self._measured.move_to_end(shape)
+            return best
+        gap = self._gaps(data)
+        near = np.flatnonzero((gap < within).all(axis=1))
+        # With a shape, measure up to _CERTIFY_M farther so the bound outlives a slide;
+        # mj_geomDistance's figure below ``within`` does not depend on the cap.
         reach = within + _CERTIFY_M if shape is not None else within
-        xmat = data.geom_xmat[g].reshape(-1, 3, 3)
-        centre = data.geom_xpos[g] + np.einsum("nij,nj->ni", xmat, self._aabb_c)
-        half = np.einsum("nij,nj->ni", np.abs(xmat), self._aabb_h)
-        gap = np.abs(centre[self._pa] - centre[self._pb]) - half[self._pa] - half[self._pb]
-        near = np.flatnonzero((gap < reach).all(axis=1))
-        best = reach
+        best = within
         if shape is not None:
-            # Boxes apart along an axis bound the pair's distance from below.
-            lower = gap.max(axis=1)
+            lower = gap.max(axis=1)  # boxes apart along an axis bound the distance
         for k in near:
             a, b = self.pairs[k]
             dist = mujoco.mj_geomDistance(m, data, int(a), int(b), reach, None)
@@ -276,7 +285,17 @@ class Clearance:
             self._measured.move_to_end(shape)
             if len(self._measured) > _SHAPES_KEPT:
                 self._measured.popitem(last=False)
-        return min(best, within)
+        return best
+
+    def _gaps(self, data: mujoco.MjData, pairs=None) -> np.ndarray:
+        """Per pair (all, or the indices ``pairs``), the gap between the two geoms' world
+        bounding boxes along each axis (m; negative where they overlap)."""
+        g = self.geoms
+        xmat = data.geom_xmat[g].reshape(-1, 3, 3)
+        centre = data.geom_xpos[g] + np.einsum("nij,nj->ni", xmat, self._aabb_c)
+        half = np.einsum("nij,nj->ni", np.abs(xmat), self._aabb_h)
+        pa, pb = (self._pa, self._pb) if pairs is None else (self._pa[pairs], self._pb[pairs])
+        return np.abs(centre[pa] - centre[pb]) - half[pa] - half[pb]
 
     def _last_of(self, data: mujoco.MjData, shape):
         """The last measurement of ``shape`` in ``data``, if the scene has not moved since."""
@@ -537,6 +556,11 @@ class Robot:
             beams (the site's +z), and whether each pose is possible. The robot is left
             in the last pose.
         """
+        if heading is None:
+            raise ValueError(
+                "sonar_down_line: a heading is needed (pose_sonar's default "
+                "depends on where each earlier pose left the base)"
+            )
         points = np.asarray(points, dtype=float).reshape(-1, 3)
         origins, directions = np.empty_like(points), np.empty_like(points)
         ok = np.zeros(len(points), dtype=bool)
@@ -758,11 +782,12 @@ class Robot:
 
     def _solve_line(self, points, directions, heading, reaches):
         """``[reachable, reach, base, q]`` of sonar poses at ``points`` (lists of 3
-        floats) beaming along ``directions``: :meth:`_aim` and :meth:`_solve` from the
-        first wrist reach (or ``reaches[i]``, clamped as :meth:`pose_sonar` clamps it),
-        written out in one loop -- the same operations in the same order, so the same
-        bits (tests/hero_sim/robot/test_kinematics.py checks it). None when a beam is
-        vertical and ``heading`` is None (then the base's own pose sets the heading)."""
+        floats) beaming along ``directions``: :meth:`_aim`, :meth:`_arms` and
+        :meth:`_facing` from the first wrist reach (or ``reaches[i]``, clamped as
+        :meth:`pose_sonar` clamps it), written out in one loop -- the same operations in
+        the same order, so the same bits (tests/hero_sim/robot/test_kinematics.py checks
+        it). None when a beam is vertical and ``heading`` is None (then the base's own
+        pose sets the heading)."""
         acos, atan2, cos, hypot, sin, sqrt = (
             math.acos,
             math.atan2,

@@ -302,3 +302,13 @@ def test_reach_is_the_arm_of_the_model(world):
     assert ok.ok
     high = world.robot.pose_sonar((0.0, 0.0, top + 0.08), (0, 0, -1), heading=0.0)
     assert not high.reachable
+
+
+def test_sonar_down_line_refuses_a_line_it_cannot_plan_as_pose_sonar_would(box_world):
+    """Without a heading, or with points at different heights, the poses would depend on
+    each other: the line scan refuses instead of answering otherwise than pose_sonar."""
+    robot = box_world.robot
+    with pytest.raises(ValueError, match="heading"):
+        robot.sonar_down_line([(0.1, 0.0, 0.4)], None)
+    with pytest.raises(ValueError, match="one height"):
+        robot.sonar_down_line([(0.1, 0.0, 0.4), (0.2, 0.0, 0.5)], 0.0)
