@@ -245,30 +245,31 @@ class Clearance:
         if last is not None:
             lower = last.lower - last.slide(at)
             best = within
-            todo = np.flatnonzero(lower < within + _CERTIFY_TOLERANCE_M)
-            if len(todo):
-                gap = self._gaps(data, todo)
-                reach = within + _CERTIFY_M
-                pairs = self._pair_list
-                for k, near, apart in zip(
-                    todo.tolist(), (gap < within).all(axis=1).tolist(), gap.max(axis=1)
-                ):
-                    if not near:
-                        lower[k] = apart  # the boxes prove it, as without a shape
-                        continue
-                    a, b = pairs[k]
-                    dist = mujoco.mj_geomDistance(m, data, a, b, reach, None)
-                    lower[k] = dist
-                    if dist < best:
-                        best = float(dist)
+            reach = within + _CERTIFY_M
+            pairs = self._pair_list
+            close = []
+            for k in np.flatnonzero(lower < within + _CERTIFY_TOLERANCE_M).tolist():
+                a, b = pairs[k]
+                dist = mujoco.mj_geomDistance(m, data, a, b, reach, None)
+                lower[k] = dist
+                if dist < within:
+                    close.append((k, dist))
+            if close:
+                # A pair counts as it would without a shape: only if the box test keeps
+                # it (mj_geomDistance may read a hair under the boxes' gap).
+                kept = (self._gaps(data, [k for k, _ in close]) < within).all(axis=1)
+                best = min([within] + [float(d) for (_, d), keep in zip(close, kept) if keep])
             self._measured[shape] = _Measured(data, at, lower, last.scene)
             self._measured.move_to_end(shape)
             return best
         gap = self._gaps(data)
-        near = np.flatnonzero((gap < within).all(axis=1))
-        # With a shape, measure up to _CERTIFY_M farther so the bound outlives a slide;
-        # mj_geomDistance's figure below ``within`` does not depend on the cap.
+        kept = (gap < within).all(axis=1)  # the pairs that count: the box test keeps them
+        # With a shape, pairs up to _CERTIFY_M farther are measured too, so that their
+        # bounds outlive a slide (mj_geomDistance's figure does not depend on the cap).
         reach = within + _CERTIFY_M if shape is not None else within
+        near = (
+            np.flatnonzero((gap < reach).all(axis=1)) if shape is not None else np.flatnonzero(kept)
+        )
         best = within
         if shape is not None:
             lower = gap.max(axis=1)  # boxes apart along an axis bound the distance
@@ -277,7 +278,7 @@ class Clearance:
             dist = mujoco.mj_geomDistance(m, data, int(a), int(b), reach, None)
             if shape is not None:
                 lower[k] = dist
-            if dist < best:
+            if dist < best and kept[k]:
                 best = float(dist)
         if shape is not None:
             scene = self._scene_where(data)
