@@ -35,6 +35,10 @@ _SLACK_M = 1e-9
 _CERTIFY_M = 0.05
 #: Kept in hand against the distance routine's tolerance when proving a pose clear (m).
 _CERTIFY_TOLERANCE_M = 1e-4
+#: mj_geomDistance may read this much (m) under the gap between two geoms' bounding boxes
+#: at most (its tolerance is MuJoCo's ccd_tolerance, 1e-6; 2.5e-10 was seen): a pair that
+#: reads farther than this inside ``within`` has boxes within ``within`` of each other.
+_BOX_SLACK_M = 1e-5
 #: How many robot shapes' last measurements Clearance.distance keeps.
 _SHAPES_KEPT = 16
 
@@ -252,13 +256,15 @@ class Clearance:
                 a, b = pairs[k]
                 dist = mujoco.mj_geomDistance(m, data, a, b, reach, None)
                 lower[k] = dist
-                if dist < within:
+                if dist < within - _BOX_SLACK_M:
+                    best = min(best, float(dist))  # its boxes cannot be apart: it counts
+                elif dist < within:
                     close.append((k, dist))
             if close:
-                # A pair counts as it would without a shape: only if the box test keeps
-                # it (mj_geomDistance may read a hair under the boxes' gap).
+                # Just under ``within``, a pair counts as it would without a shape: only if
+                # the box test keeps it (mj_geomDistance may read a hair under the gap).
                 kept = (self._gaps(data, [k for k, _ in close]) < within).all(axis=1)
-                best = min([within] + [float(d) for (_, d), keep in zip(close, kept) if keep])
+                best = min([best] + [float(d) for (_, d), keep in zip(close, kept) if keep])
             self._measured[shape] = _Measured(data, at, lower, last.scene)
             self._measured.move_to_end(shape)
             return best
