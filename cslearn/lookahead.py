@@ -331,8 +331,7 @@ class Lookahead:
         self.work = 0  # (example, split, column) cells counted: bounded per decision
         self._memo: dict = {}
         self._refuted: tuple[int, int, np.ndarray] | None = None  # (layout, n, mask)
-        self.noise = NOISE
-        self._budget = BUDGET
+        self._budget = BUDGET  # the work count at which this decision's search stops
 
     # ---- the library read as rules --------------------------------------------------------
     def refuted(self) -> np.ndarray:
@@ -343,6 +342,8 @@ class Lookahead:
         n = len(lib)
         codes, labels = lib.codes, lib.labels
         hit = self._refuted
+        if hit is not None and hit[0] == lib.layout and hit[1] == n:
+            return hit[2]  # nothing added since
         if hit is not None and hit[0] == lib.layout and hit[1] <= n:
             mask, start = np.concatenate((hit[2], np.zeros(n - hit[1], bool))), hit[1]
         else:
@@ -447,7 +448,7 @@ class Lookahead:
         """The horizon: the expected cost of finishing S with the greedy measure (I^2/C),
         as CS-ID3 would, over the rules; memoised per decision. Beyond ``MAX_ROLLOUT``
         tests the entropy priced at the cheapest cost per bit stands in."""
-        if h <= 0.0 or minority <= self.noise or not (g > GAIN_EPS).any():
+        if h <= 0.0 or minority <= NOISE or not (g > GAIN_EPS).any():
             return 0.0
         key = ("r", self._key(trail, costs))
         hit = self._memo.get(key)
@@ -482,7 +483,7 @@ class Lookahead:
 
     def value(self, idx, w, cand, trail, costs, h, g, minority, depth: int = 1) -> float:
         """V_depth(S): 0 at a leaf, else the best Q over the beam."""
-        if h <= 0.0 or minority <= self.noise or not (g > GAIN_EPS).any():
+        if h <= 0.0 or minority <= NOISE or not (g > GAIN_EPS).any():
             return 0.0
         if depth <= 0 or self.work >= self._budget:
             return self.rollout(idx, w, cand, trail, costs, h, g, minority)
@@ -529,18 +530,20 @@ class Lookahead:
         h = entropy_of(self.library, rules)
         gr = gains(self.library, rules, cand)
         c = costs.at(())[cand]
-        ok = self.significant(gr, rules.size) & (g > GAIN_EPS)
+        significant = self.significant(gr, rules.size)
+        informative = g > GAIN_EPS
+        ok = significant & informative
         if h <= 0.0 or not ok.any():
             return fallback() if fallback is not None else None
-        pick = self._beam(np.where(g > GAIN_EPS, gr, 0.0), c, rules.size, preferred)
-        if not pick.size:
+        pick = self._beam(np.where(informative, gr, 0.0), c, rules.size, preferred)
+        if not pick.size:  # only with a beam of 0 (check_lookahead refuses one)
             return fallback() if fallback is not None else None
         self._memo = {}
         self._budget = self.work + BUDGET
         # The search looks only at the features informative here (significant over the
         # rules, or expanded): bounded work; a feature that tells nothing at the node but
         # would below it (a parity) is not seen.
-        sub = np.union1d(np.flatnonzero(self.significant(gr, rules.size)), pick)
+        sub = np.union1d(np.flatnonzero(significant), pick)
         at = np.searchsorted(sub, pick)
         q = self.q_values(rules, np.ones(rules.size), cand[sub], at, self.depth, (), costs)
         best = float(q.min())

@@ -213,14 +213,14 @@ def main() -> None:
             runs = repeated(r["agent"], args, args.repeat)
             rates = [x["steps_per_cpu_second"] or 0.0 for x in runs]
             same = all(without_speed(x) == without_speed(r) for x in runs)
-            r["alone"] = {
+            r["alone"] = alone = {
                 "steps_per_cpu_second": rates,
                 "median": statistics.median(rates),
                 "best": max(rates),
                 "same_episodes": same,
             }
             print(
-                f"{r['agent']:8} median {statistics.median(rates):6.1f}  best {max(rates):6.1f}  "
+                f"{r['agent']:8} median {alone['median']:6.1f}  best {alone['best']:6.1f}  "
                 f"(runs: {', '.join(f'{x:.1f}' for x in rates)}; "
                 f"{'the same episodes every run' if same else 'EPISODES DIFFER between runs'})",
                 flush=True,

@@ -156,7 +156,7 @@ def bench_cases(repeat: int) -> None:
                 walls.append(end - t)
                 cpus.append(time.process_time() - c)
             scans.append(timing[0])
-            loops.append(end - timing[1])
+            loops.append(end - timing[1] if timing[1] is not None else float("nan"))
         best = min(range(repeat), key=lambda i: walls[i])
         wall, scan, loop = walls[best], scans[best], loops[best]
         medians.append(statistics.median(walls))

@@ -216,7 +216,7 @@ class CSID3(Learner):
         if node["idx"].size > self.CACHE_MIN and cand.size and node["idx_all"] is not None:
             table = self.counts.get(node["path"], node["idx_all"])
             g = gains_from_counts(table, cand, keep)
-        chooser = self._lazy_chooser(state, node) if self.lookahead else None
+        chooser = self._lazy_chooser(state, node, keep) if self.lookahead else None
         step = node_step(
             lib,
             node["idx"],
@@ -358,8 +358,9 @@ class CSID3(Learner):
         self._choices[key] = (lib.layout, int(idx[0]), idx.size, pos)
         return pos
 
-    def _lazy_chooser(self, state: ObjectState, node: dict):
-        """The lookahead choice at the object's node, with the probe's costs now."""
+    def _lazy_chooser(self, state: ObjectState, node: dict, classes):
+        """The lookahead choice at the object's node, with the probe's costs now
+        (``classes``: the mask of classes not excluded, None for all)."""
         cand = node["cand"]
         now = np.full(len(self.features), np.inf)
         for j in cand.tolist():
@@ -367,10 +368,6 @@ class CSID3(Learner):
         after = getattr(state.probe, "cost_after", None)
         rows = state.notes.setdefault("path_cost_rows", {}) if after is not None else None
         costs = PathCosts(self.features, now, after, rows)
-        classes = None
-        if state.excluded:
-            lib = self.library
-            classes = np.array([c not in state.excluded for c in lib.classes], bool)
         path = None if node["nearest"] else node["path"]
         return self._chooser(("lazy", node["path"]), now, costs, path, classes)
 

@@ -232,18 +232,39 @@ def sonar_profile(
     (turned about ``pivot``, the believed base position, and shifted). ``height`` is where
     the sonar looks down from (default: :func:`look_height`).
     """
-    robot = world.robot
-    m, d = world.model, world.data
+    near, far = sighting.near_face(theta_deg), sighting.near_face(theta_deg + 180.0)
+    s = np.arange(-far - 0.01, near + 0.01, PROFILE_STEP)
+    if height is None:
+        height = look_height(world, sighting, theta_deg, error, pivot)
+    origins, beams, dists = _down_line(world, sighting, theta_deg, s, height, error, pivot, offset)
+    hit = dists >= 0
+    z = np.zeros_like(s)
+    z[hit] = origins[hit, 2] + beams[hit, 2] * dists[hit]
+    return Profile(s=s, z=np.maximum(z, 0.0))
+
+
+def look_height(world, sighting, theta_deg: float, error=None, pivot=None) -> float:
+    """A first look from as high as the arm lifts the sonar: the profile runs from
+    :data:`PROFILE_HEIGHT`, or 0.15 m above a taller object's top."""
+    near, far = sighting.near_face(theta_deg), sighting.near_face(theta_deg + 180.0)
+    s = np.arange(-far - 0.01, near + 0.01, PROFILE_STEP)[:: max(1, int(0.0254 / PROFILE_STEP))]
+    ceiling = world.robot.sonar_ceiling(world.robot.preferred_reach)
+    origins, _, dists = _down_line(world, sighting, theta_deg, s, ceiling, error, pivot)
+    height = PROFILE_HEIGHT
+    for origin_z, dist in zip(origins[:, 2].tolist(), dists.tolist()):
+        if dist >= 0:
+            height = max(height, origin_z - dist + 0.15)
+    return float(height)
+
+
+def _down_line(world, sighting, theta_deg, s, height, error, pivot, offset=0.0):
+    """The wrist sonar pinging straight down from ``height`` at the points ``s`` m along
+    the approach line (from vision's centre toward the robot, ``offset`` m to its left),
+    planned in the believed frame and displaced by the base's localisation ``error``:
+    ``(origins, beams, distances)``, a distance -1 where the ping met nothing."""
     center = np.asarray(sighting.center, dtype=float)
     u = sighting.direction(theta_deg)  # from the centre toward the robot
     v = np.array([-u[1], u[0]])  # to the left of the approach
-    near, far = sighting.near_face(theta_deg), sighting.near_face(theta_deg + 180.0)
-    s = np.arange(-far - 0.01, near + 0.01, PROFILE_STEP)
-    heading = math.atan2(-u[1], -u[0])
-    z = np.zeros_like(s)
-    geomid = np.array([-1], dtype=np.int32)
-    if height is None:
-        height = look_height(world, sighting, theta_deg, error, pivot)
     points = []
     for si in s:
         # A hair off the line keeps rays off mesh edges (rays through vertices can miss).
@@ -255,41 +276,18 @@ def sonar_profile(
         if error is not None and not error.is_zero:
             point = _displaced(point, error, pivot)
         points.append(point)
+    origins, beams, _ = world.robot.sonar_down_line(points, math.atan2(-u[1], -u[0]))
     # The rays meet only the floor, room and object (never the robot), so they can be
     # cast after the arm has visited every point.
-    origins, beams, _ = robot.sonar_down_line(points, heading)
-    for i in range(len(points)):
-        dist = mujoco.mj_ray(m, d, origins[i], beams[i], SONAR_GROUPS, 1, -1, geomid)
-        if dist >= 0:
-            z[i] = origins[i][2] + beams[i][2] * dist
-    return Profile(s=s, z=np.maximum(z, 0.0))
-
-
-def look_height(world, sighting, theta_deg: float, error=None, pivot=None) -> float:
-    """A first look from as high as the arm lifts the sonar: the profile runs from
-    :data:`PROFILE_HEIGHT`, or 0.15 m above a taller object's top."""
-    robot = world.robot
     m, d = world.model, world.data
-    center = np.asarray(sighting.center, dtype=float)
-    u = sighting.direction(theta_deg)
-    near, far = sighting.near_face(theta_deg), sighting.near_face(theta_deg + 180.0)
-    s = np.arange(-far - 0.01, near + 0.01, PROFILE_STEP)
-    heading = math.atan2(-u[1], -u[0])
     geomid = np.array([-1], dtype=np.int32)
-    ceiling = robot.sonar_ceiling(robot.preferred_reach)
-    height = PROFILE_HEIGHT
-    points = []
-    for si in s[:: max(1, int(0.0254 / PROFILE_STEP))]:
-        point = (center[0] + si * u[0] + 1.1e-6, center[1] + si * u[1] + 0.7e-6, ceiling)
-        if error is not None and not error.is_zero:
-            point = _displaced(point, error, pivot)
-        points.append(point)
-    origins, beams, _ = robot.sonar_down_line(points, heading)
-    for i in range(len(points)):
-        dist = mujoco.mj_ray(m, d, origins[i], beams[i], SONAR_GROUPS, 1, -1, geomid)
-        if dist >= 0:
-            height = max(height, origins[i][2] - dist + 0.15)
-    return float(height)
+    dists = np.array(
+        [
+            mujoco.mj_ray(m, d, origins[i], beams[i], SONAR_GROUPS, 1, -1, geomid)
+            for i in range(len(points))
+        ]
+    )
+    return origins, beams, dists
 
 
 def _displaced(point, error: ExecutionError, pivot) -> tuple[float, float, float]:
@@ -600,7 +598,6 @@ class _Run:
         self._ik_point = self._cmd_point = None  # the goal last solved and commanded
         self._ik_q = np.zeros(5)
         self._cmd_extra = 0.0
-        self._finger_v = [int(self.m.joint(n).dofadr[0]) for n in ("finger_left", "finger_right")]
         self.pushed = False  # the approach stopped because the object was pushed
         self.depth = 0.0
         self.max_force = 0.0
@@ -686,7 +683,7 @@ class _Run:
     def stalled(self, act: int, limit: float) -> bool:
         """The gripper motor is at its force limit with the fingers (nearly) stopped, or
         the fingers are fully closed and stopped: closing further changes nothing."""
-        speed = float(np.abs(self.d.qvel[self._finger_v]).max())
+        speed = float(np.abs(self.d.qvel[self.robot._finger_v]).max())
         if speed > STALL_SPEED:
             return False
         if self.robot.gripper_opening < CLOSED_OPENING:

@@ -265,8 +265,7 @@ class Clearance:
                 # the box test keeps it (mj_geomDistance may read a hair under the gap).
                 kept = (self._gaps(data, [k for k, _ in close]) < within).all(axis=1)
                 best = min([best] + [float(d) for (_, d), keep in zip(close, kept) if keep])
-            self._measured[shape] = _Measured(data, at, lower, last.scene)
-            self._measured.move_to_end(shape)
+            self._remember(shape, _Measured(data, at, lower, last.scene))
             return best
         gap = self._gaps(data)
         kept = (gap < within).all(axis=1)  # the pairs that count: the box test keeps them
@@ -287,12 +286,15 @@ class Clearance:
             if dist < best and kept[k]:
                 best = float(dist)
         if shape is not None:
-            scene = self._scene_where(data)
-            self._measured[shape] = _Measured(data, at, lower, scene)
-            self._measured.move_to_end(shape)
-            if len(self._measured) > _SHAPES_KEPT:
-                self._measured.popitem(last=False)
+            self._remember(shape, _Measured(data, at, lower, self._scene_where(data)))
         return best
+
+    def _remember(self, shape, measured: _Measured) -> None:
+        """Keep ``measured`` as ``shape``'s last measurement (the most recent shapes only)."""
+        self._measured[shape] = measured
+        self._measured.move_to_end(shape)
+        if len(self._measured) > _SHAPES_KEPT:
+            self._measured.popitem(last=False)
 
     def _gaps(self, data: mujoco.MjData, pairs=None) -> np.ndarray:
         """Per pair (all, or the indices ``pairs``), the gap between the two geoms' world
@@ -603,9 +605,7 @@ class Robot:
         best = None
         for reach, r, (q1, q2, q3), reachable in arms:
             base = self._facing((ox, oy), yaw, r)
-            self.set_base_pose(*base)
-            self.set_arm((0.0, q1, q2, q3, 0.0))
-            mujoco.mj_kinematics(self.model, self.data)
+            self._hold(base, (q1, q2, q3))
             if check:
                 q = self.data.qpos
                 shape = (
@@ -625,11 +625,17 @@ class Robot:
             key = (reachable, clear)
             if best is None or key > best[0]:
                 best = (key, base, (q1, q2, q3), reach)
-        (reachable, clear), base, (q1, q2, q3), reach = best
-        self.set_base_pose(*base)
-        self.set_arm((0.0, q1, q2, q3, 0.0))
-        mujoco.mj_kinematics(self.model, self.data)
+        (reachable, clear), base, q, reach = best
+        self._hold(base, q)
         return False, base, clear, reachable, reach
+
+    def _hold(self, base, q) -> None:
+        """Base and arm to ``base`` and ``(0, *q, 0)``, held there (velocities zeroed, servo
+        set points moved), then ``mj_kinematics``: a sonar pose as :meth:`pose_sonar`
+        takes it (:meth:`_put` only poses, for reading)."""
+        self.set_base_pose(*base)
+        self.set_arm((0.0, q[0], q[1], q[2], 0.0))
+        mujoco.mj_kinematics(self.model, self.data)
 
     @staticmethod
     @functools.lru_cache(maxsize=64)

@@ -302,6 +302,13 @@ class PoseStats:
             self.colliding += 1
             self.max_penetration_m = max(self.max_penetration_m, depth)
 
+    def tally(self, ok: np.ndarray, depth: np.ndarray) -> None:
+        """Count poses planned (``ok``: taken) and the collision depths of those taken."""
+        self.checked += len(ok)
+        self.refused += int(np.count_nonzero(~ok))
+        self.colliding += int(np.count_nonzero(depth > 0.0))
+        self.max_penetration_m = max(self.max_penetration_m, float(depth.max(initial=0.0)))
+
     def add(self, other: PoseStats) -> None:
         self.checked += other.checked
         self.refused += other.refused
@@ -416,11 +423,7 @@ class _Sonar:
             ok, where, axis, depth = self.robot.sonar_poses(
                 origins, axes, heading, targets if moved else None, self.scene
             )
-            st = self.poses
-            st.checked += len(origins)
-            st.refused += int(np.count_nonzero(~ok))
-            st.colliding += int(np.count_nonzero(depth > 0.0))
-            st.max_penetration_m = max(st.max_penetration_m, float(depth.max(initial=0.0)))
+            self.poses.tally(ok, depth)
         taken = np.flatnonzero(ok)
         out: list[Ping | None] = [None] * len(origins)
         if len(taken):
@@ -449,12 +452,7 @@ class _Sonar:
         out, start, ok, depth = self._line
         first = len(out) - len(unused)
         if self.robot is not None:  # the pose checks of the pings kept
-            start.checked += first
-            start.refused += int(np.count_nonzero(~ok[:first]))
-            start.colliding += int(np.count_nonzero(depth[:first] > 0.0))
-            start.max_penetration_m = max(
-                start.max_penetration_m, float(depth[:first].max(initial=0.0))
-            )
+            start.tally(ok[:first], depth[:first])
         self.poses = start
         k = sum(p is not None for p in unused)
         if k:

@@ -426,23 +426,14 @@ def cast_rays(
         return _embree_cast(
             c, model, data, origins, dirs, geomgroup, flg_static, bodyexclude, cutoff
         )
-    name = "mujoco"  # no usable Embree scene: each run of rays below goes to mj_multiRay
-    n = len(dirs)
+    n = len(dirs)  # no usable Embree scene: each run of rays goes to mj_multiRay
     out = Hits(np.empty(n, np.int32), np.empty(n), np.empty((n, 3)), np.empty(n))
     if n == 0:
         return out
     starts = np.flatnonzero(np.r_[True, np.any(origins[1:] != origins[:-1], axis=1)])
     for a, b in zip(starts, np.r_[starts[1:], n]):
-        h = multi_ray(
-            model,
-            data,
-            origins[a],
-            dirs[a:b],
-            geomgroup,
-            flg_static,
-            bodyexclude,
-            cutoff,
-            engine=name,
+        h = _mj_multi_ray(
+            model, data, origins[a], dirs[a:b], geomgroup, flg_static, bodyexclude, cutoff
         )
         for mine, theirs in zip(out, h):
             mine[a:b] = theirs
