@@ -232,7 +232,7 @@ def sonar_profile(
     (turned about ``pivot``, the believed base position, and shifted). ``height`` is where
     the sonar looks down from (default: :func:`look_height`).
     """
-    near, far = sighting.near_face(theta_deg), sighting.near_face(theta_deg + 180.0)
+    near, far = _face(sighting, theta_deg), _face(sighting, theta_deg + 180.0)
     s = np.arange(-far - 0.01, near + 0.01, PROFILE_STEP)
     if height is None:
         height = look_height(world, sighting, theta_deg, error, pivot)
@@ -246,7 +246,7 @@ def sonar_profile(
 def look_height(world, sighting, theta_deg: float, error=None, pivot=None) -> float:
     """A first look from as high as the arm lifts the sonar: the profile runs from
     :data:`PROFILE_HEIGHT`, or 0.15 m above a taller object's top."""
-    near, far = sighting.near_face(theta_deg), sighting.near_face(theta_deg + 180.0)
+    near, far = _face(sighting, theta_deg), _face(sighting, theta_deg + 180.0)
     s = np.arange(-far - 0.01, near + 0.01, PROFILE_STEP)[:: max(1, int(0.0254 / PROFILE_STEP))]
     ceiling = world.robot.sonar_ceiling(world.robot.preferred_reach)
     origins, _, dists = _down_line(world, sighting, theta_deg, s, ceiling, error, pivot)
@@ -262,29 +262,30 @@ def _down_line(world, sighting, theta_deg, s, height, error, pivot, offset=0.0):
     the approach line (from vision's centre toward the robot, ``offset`` m to its left),
     planned in the believed frame and displaced by the base's localisation ``error``:
     ``(origins, beams, distances)``, a distance -1 where the ping met nothing."""
-    center = np.asarray(sighting.center, dtype=float)
+    # Python floats, not numpy scalars: the same IEEE double arithmetic, without numpy's
+    # per-operation overhead (a line has up to a hundred points).
+    cx, cy = (float(c) for c in sighting.center)
     u = sighting.direction(theta_deg)  # from the centre toward the robot
-    v = np.array([-u[1], u[0]])  # to the left of the approach
+    ux, uy = float(u[0]), float(u[1])
+    vx, vy = -uy, ux  # to the left of the approach
+    displace = _displacer(error, pivot)
     points = []
-    for si in s:
+    for si in s.tolist():
         # A hair off the line keeps rays off mesh edges (rays through vertices can miss).
-        point = (
-            center[0] + si * u[0] + offset * v[0] + 1.1e-6,
-            center[1] + si * u[1] + offset * v[1] + 0.7e-6,
-            height,
-        )
-        if error is not None and not error.is_zero:
-            point = _displaced(point, error, pivot)
-        points.append(point)
+        x = cx + si * ux + offset * vx + 1.1e-6
+        y = cy + si * uy + offset * vy + 0.7e-6
+        if displace is not None:
+            x, y = displace(x, y)
+        points.append((x, y, height))
     origins, beams, _ = world.robot.sonar_down_line(points, math.atan2(-u[1], -u[0]))
     # The rays meet only the floor, room and object (never the robot), so they can be
     # cast after the arm has visited every point.
-    m, d = world.model, world.data
+    m, d, ray = world.model, world.data, mujoco.mj_ray
     geomid = np.array([-1], dtype=np.int32)
     dists = np.array(
         [
-            mujoco.mj_ray(m, d, origins[i], beams[i], SONAR_GROUPS, 1, -1, geomid)
-            for i in range(len(points))
+            ray(m, d, origin, beam, SONAR_GROUPS, 1, -1, geomid)
+            for origin, beam in zip(origins, beams)
         ]
     )
     return origins, beams, dists
@@ -298,6 +299,25 @@ def _displaced(point, error: ExecutionError, pivot) -> tuple[float, float, float
     c, s = math.cos(dyaw), math.sin(dyaw)
     rx, ry = point[0] - px, point[1] - py
     return (px + c * rx - s * ry + dx, py + s * rx + c * ry + dy, point[2])
+
+
+def _displacer(error: ExecutionError | None, pivot):
+    """:func:`_displaced` for the many points of one scan, as ``(x, y) -> (x, y)``: the
+    turn's cosine and sine are taken once (the same arithmetic, so the same bits); None
+    when there is no error to displace by."""
+    if error is None or error.is_zero:
+        return None
+    if pivot is None:  # turned about the point itself
+        return lambda x, y: _displaced((x, y, 0.0), error, None)[:2]
+    dx, dy, dyaw = error.base
+    px, py = pivot[0], pivot[1]
+    c, s = math.cos(dyaw), math.sin(dyaw)
+
+    def displace(x: float, y: float) -> tuple[float, float]:
+        rx, ry = x - px, y - py
+        return px + c * rx - s * ry + dx, py + s * rx + c * ry + dy
+
+    return displace
 
 
 def _real_base(believed, error: ExecutionError) -> tuple[float, float, float]:
@@ -316,45 +336,70 @@ class _Ranger:
 
     def __init__(self, world, error: ExecutionError | None, pivot, height: float):
         self.m, self.d = world.model, world.data
-        self.error, self.pivot, self.height = error, pivot, height
+        self.height = height
+        self.displace = _displacer(error, pivot)
         self.geomid = np.array([-1], dtype=np.int32)
+        self._point = np.array([0.0, 0.0, height])  # mj_ray's origin, refilled per ping
 
     def z(self, x: float, y: float) -> float:
-        point = (x + 1.1e-6, y + 0.7e-6, self.height)
-        if self.error is not None and not self.error.is_zero:
-            point = _displaced(point, self.error, self.pivot)
-        dist = mujoco.mj_ray(
-            self.m, self.d, np.asarray(point), _DOWN, SONAR_GROUPS, 1, -1, self.geomid
-        )
+        x, y = x + 1.1e-6, y + 0.7e-6
+        if self.displace is not None:
+            x, y = self.displace(x, y)
+        point = self._point
+        point[0], point[1] = x, y
+        dist = mujoco.mj_ray(self.m, self.d, point, _DOWN, SONAR_GROUPS, 1, -1, self.geomid)
         return self.height - dist if dist >= 0 else 0.0
 
     def extent(self, origin, direction, lo: float, hi: float) -> tuple[float, float] | None:
         """Outermost ``t`` in ``[lo, hi]`` along ``origin + t * direction`` where the sonar
         sees the object (``(t_min, t_max)``), edges refined by bisection; None if nothing."""
-        ts = np.arange(lo, hi + PROFILE_STEP / 2, PROFILE_STEP)
-        hit = np.array(
-            [
-                self.z(origin[0] + t * direction[0], origin[1] + t * direction[1]) > RAISED
-                for t in ts
-            ]
-        )
-        if not hit.any():
+        ts = np.arange(lo, hi + PROFILE_STEP / 2, PROFILE_STEP).tolist()
+        ox, oy = float(origin[0]), float(origin[1])
+        dx, dy = float(direction[0]), float(direction[1])
+
+        def sees(t: float) -> bool:
+            return self.z(ox + t * dx, oy + t * dy) > RAISED
+
+        # Only the outermost samples that see the object matter, so the scan looks in
+        # from each end and stops at the first return (a ping changes nothing).
+        i0 = next((i for i, t in enumerate(ts) if sees(t)), None)
+        if i0 is None:
             return None
-        idx = np.nonzero(hit)[0]
+        i1 = next((i for i in range(len(ts) - 1, i0, -1) if sees(ts[i])), i0)
 
         def refine(inside: float, outside: float) -> float:
             for _ in range(EDGE_SPLITS):
                 mid = 0.5 * (inside + outside)
-                if self.z(origin[0] + mid * direction[0], origin[1] + mid * direction[1]) > RAISED:
+                if sees(mid):
                     inside = mid
                 else:
                     outside = mid
             return 0.5 * (inside + outside)
 
-        i0, i1 = int(idx[0]), int(idx[-1])
-        t0 = refine(ts[i0], ts[i0 - 1]) if i0 > 0 else float(ts[i0])
-        t1 = refine(ts[i1], ts[i1 + 1]) if i1 + 1 < len(ts) else float(ts[i1])
+        t0 = refine(ts[i0], ts[i0 - 1]) if i0 > 0 else ts[i0]
+        t1 = refine(ts[i1], ts[i1 + 1]) if i1 + 1 < len(ts) else ts[i1]
         return t0, t1
+
+
+#: The last sighting asked about and its near faces by approach angle (:func:`_face`).
+_FACES: tuple = (None, {})
+
+
+def _face(sighting, theta_deg: float) -> float:
+    """``sighting.near_face(theta_deg)`` (of vision's sighting under a :class:`_Centred`
+    view), remembered for the last sighting asked: an attempt's scans and plan ask for
+    the same four faces ten times, and each answer interpolates round the silhouette."""
+    global _FACES
+    if isinstance(sighting, _Centred):
+        sighting = sighting.sighting
+    seen, faces = _FACES
+    if seen is not sighting:
+        faces = {}
+        _FACES = (sighting, faces)
+    face = faces.get(theta_deg)
+    if face is None:
+        face = faces[theta_deg] = sighting.near_face(theta_deg)
+    return face
 
 
 @dataclass(frozen=True)
@@ -369,7 +414,7 @@ class _Centred:
         return self.sighting.direction(theta_deg)
 
     def near_face(self, theta_deg: float) -> float:
-        return self.sighting.near_face(theta_deg)
+        return _face(self.sighting, theta_deg)
 
 
 def centre_on_object(
@@ -388,13 +433,13 @@ def centre_on_object(
     u = sighting.direction(theta_deg)
     v = np.array([-u[1], u[0]])
     ranger = _Ranger(world, error, pivot, height)
-    left, right = sighting.near_face(theta_deg + 90.0), sighting.near_face(theta_deg - 90.0)
+    left, right = _face(sighting, theta_deg + 90.0), _face(sighting, theta_deg - 90.0)
     across = ranger.extent(center, v, -right - CENTRE_MARGIN, left + CENTRE_MARGIN)
     shift_t = 0.0
     if across is not None:
         shift_t = 0.5 * (across[0] + across[1]) - 0.5 * (left - right)
     line = center + shift_t * v
-    near, far = sighting.near_face(theta_deg), sighting.near_face(theta_deg + 180.0)
+    near, far = _face(sighting, theta_deg), _face(sighting, theta_deg + 180.0)
     along = ranger.extent(line, u, -far - CENTRE_MARGIN, near + CENTRE_MARGIN)
     shift_s = 0.0
     if along is not None:

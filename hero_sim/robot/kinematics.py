@@ -222,7 +222,7 @@ class Clearance:
         return out
 
     def distance(
-        self, data: mujoco.MjData, within: float = POSE_MARGIN_M, shape=None, at=None
+        self, data: mujoco.MjData, within: float = POSE_MARGIN_M, shape=None, at=None, scene=None
     ) -> float:
         """The smallest robot-to-scene distance (m) after the last kinematics, capped at
         ``within``; negative values are penetration depths. The pairs measured are those
@@ -239,20 +239,23 @@ class Clearance:
         would not have been measured: only the other pairs' boxes are looked at, and the
         answer is the one without ``shape``. A sonar line slides the base a few
         millimetres per ping with the arm unchanged, so most of its poses look at one
-        pair or none.
+        pair or none. ``scene`` is where the scene's bodies that can move stand
+        (:meth:`scene_where`), if the caller took it after the scene last moved.
         """
         g = self.geoms
         if not len(g):
             return within
         m = self.model
-        last = self._last_of(data, shape)
+        if shape is not None and scene is None:
+            scene = self.scene_where(data)
+        last = self._last_of(data, shape, scene)
         if last is not None:
             lower = last.lower - last.slide(at)
             best = within
             reach = within + _CERTIFY_M
             pairs = self._pair_list
             close = []
-            for k in np.flatnonzero(lower < within + _CERTIFY_TOLERANCE_M).tolist():
+            for k in (lower < within + _CERTIFY_TOLERANCE_M).nonzero()[0].tolist():
                 a, b = pairs[k]
                 dist = mujoco.mj_geomDistance(m, data, a, b, reach, None)
                 lower[k] = dist
@@ -265,7 +268,10 @@ class Clearance:
                 # the box test keeps it (mj_geomDistance may read a hair under the gap).
                 kept = (self._gaps(data, [k for k, _ in close]) < within).all(axis=1)
                 best = min([best] + [float(d) for (_, d), keep in zip(close, kept) if keep])
-            self._remember(shape, _Measured(data, at, lower, last.scene))
+            # The same measurement as a new _Measured(data, at, lower, last.scene), kept
+            # in place (a line scan slides one shape hundreds of times).
+            last.anchor, last.lower = (float(at[0]), float(at[1])), lower
+            self._measured.move_to_end(shape)
             return best
         gap = self._gaps(data)
         kept = (gap < within).all(axis=1)  # the pairs that count: the box test keeps them
@@ -286,7 +292,7 @@ class Clearance:
             if dist < best and kept[k]:
                 best = float(dist)
         if shape is not None:
-            self._remember(shape, _Measured(data, at, lower, self._scene_where(data)))
+            self._remember(shape, _Measured(data, at, lower, scene))
         return best
 
     def _remember(self, shape, measured: _Measured) -> None:
@@ -306,14 +312,15 @@ class Clearance:
         pa, pb = (self._pa, self._pb) if pairs is None else (self._pa[pairs], self._pb[pairs])
         return np.abs(centre[pa] - centre[pb]) - half[pa] - half[pb]
 
-    def _last_of(self, data: mujoco.MjData, shape):
-        """The last measurement of ``shape`` in ``data``, if the scene has not moved since."""
+    def _last_of(self, data: mujoco.MjData, shape, scene: bytes):
+        """The last measurement of ``shape`` in ``data``, if the scene has not moved since
+        (``scene``: :meth:`scene_where` now)."""
         last = self._measured.get(shape) if shape is not None else None
-        if last is None or last.data is not data or last.scene != self._scene_where(data):
+        if last is None or last.data is not data or last.scene != scene:
             return None
         return last
 
-    def _scene_where(self, data: mujoco.MjData) -> bytes:
+    def scene_where(self, data: mujoco.MjData) -> bytes:
         """Where the scene's bodies that can move stand now, to compare exactly."""
         b = self._scene_moving
         return data.xpos[b].tobytes() + data.xquat[b].tobytes()
@@ -579,10 +586,54 @@ class Robot:
             raise ValueError("sonar_down_line: the points must all be at one height")
         _, _, oz, yaw, pitch, horizontal, longest = self._aim(points[0], _DOWN, heading)
         arms = self._arms(oz, pitch, horizontal, self._reaches(longest))
-        site = self.data.site_xpos[self.sonar_site]
-        xmat = self.data.site_xmat[self.sonar_site]
+        # _place for each point, written out with what the line shares taken once: the
+        # base's heading terms (as _facing computes them), each wrist reach's joints and
+        # robot shape (the fingers do not move), and the joints already held -- the same
+        # operations in the same order on the same numbers, so the same bits.
+        m, d, margin, distance = self.model, self.data, self.margin, self.clearance.distance
+        qpos, ctrl = d.qpos, d.ctrl
+        (b0, b1, b2), (u0, u1, u2) = self._base_q, self._base_u
+        c, s = math.cos(yaw), math.sin(yaw)
+        sh0, sh1 = self._shoulder[0], self._shoulder[1]
+        cs0, ss1, ss0, cs1 = c * sh0, s * sh1, s * sh0, c * sh1
+        fingers = (float(qpos[self._finger_q[0]]), float(qpos[self._finger_q[1]]))
+        plans = [
+            (r * c, r * s, (0.0, *q, 0.0), reachable, (yaw, *q, *fingers))
+            for _, r, q, reachable in arms
+        ]
+        held = scene = None  # the arm joints in data (velocities zeroed); the scene
+
+        def hold(base, arm) -> None:
+            nonlocal held, scene
+            if held is None:  # the first pose of the line: what _hold sets, all of it
+                self.set_base_pose(*base)
+                self.set_arm(arm)
+            else:  # the base's velocities are zero already, and maybe the arm is held
+                qpos[b0], qpos[b1], qpos[b2] = base
+                ctrl[u0], ctrl[u1], ctrl[u2] = base
+                if arm is not held:
+                    self.set_arm(arm)
+            held = arm
+            mujoco.mj_kinematics(m, d)
+            if scene is None:  # only the robot moves in a line: the scene stays put
+                scene = self.clearance.scene_where(d)
+
+        site = d.site_xpos[self.sonar_site]
+        xmat = d.site_xmat[self.sonar_site]
         for i, (ox, oy, _) in enumerate(points.tolist()):
-            ok[i] = self._place(ox, oy, yaw, arms, True)[0]
+            best = None
+            for rc, rs, arm, reachable, shape in plans:
+                base = (ox - rc - cs0 + ss1, oy - rs - ss0 - cs1, yaw)
+                hold(base, arm)
+                clear = distance(d, margin, shape, base, scene)
+                if reachable and clear >= margin:
+                    ok[i] = True
+                    break
+                key = (reachable, clear)
+                if best is None or key > best[0]:
+                    best = (key, base, arm)
+            else:
+                hold(best[1], best[2])
             origins[i] = site
             directions[i] = xmat[2], xmat[5], xmat[8]
         return origins, directions, ok
