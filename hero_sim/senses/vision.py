@@ -3,9 +3,13 @@
 The paper's ceiling camera sees the whole laboratory through a fish-eye lens; its image
 is coarse and 2-D, good for finding objects and planning approaches, not for identifying
 them (Tan, section 3). Here the camera is a depth camera 3 m up: a pinhole whose pixels
-are rays cast with ``mj_multiRay`` (one call per image) through a grid of floor points.
-Each pixel returns a range, hence a hit point and its height above the floor. Nothing
-here reads body or geom ids, names or catalog dimensions.
+are rays cast with ``mj_multiRay`` through a grid of floor points. Each pixel returns a
+range, hence a hit point and its height above the floor. The segmentation reads no body
+or geom ids, names or catalog dimensions; geom ids only spare rays, with the same
+ranges: ``mj_multiRay`` gives each ray the nearest of its geoms' own distances, so a ray
+that cannot meet the object or the robot (it passes their geoms' bounding spheres) sees
+the empty laboratory's range, cached with the room image's background, and a window
+ray that met the scenery or nothing has its background range already.
 
 **Segmentation by height.** A pixel is *raised* when its height exceeds the empty
 laboratory's by more than ``RAISED_Z`` (0.1 in). The empty laboratory (floor, walls,
@@ -56,6 +60,7 @@ from __future__ import annotations
 
 import collections
 import math
+import weakref
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -63,6 +68,7 @@ from scipy import ndimage
 from scipy.spatial import ConvexHull, QhullError
 
 from hero_sim.errors import SimulationError
+from hero_sim.senses.raycast import ray_geoms
 from hero_sim.units import in_to_m
 
 #: Height of the camera above the floor (m).
@@ -214,14 +220,24 @@ class Sighting:
 
 
 # ---------------------------------------------------------------------------- rays
-def _cast(model, data, origin, floor_xy, groups, rng=None, noise: PixelNoise = NOISE):
-    """Cast the camera's rays from ``origin`` through floor points ``floor_xy`` (n, 2).
+@dataclass(frozen=True)
+class _Rays:
+    """The camera's rays from ``origin`` through floor points.
 
-    Returns (heights, hit_xy, valid): the hit height above the floor (0 where the ray met
-    nothing), where it hit, and False for dropped pixels (only with ``rng``).
+    Attributes:
+        origin: (3,) the pinhole.
+        vec: (n, 3) unit directions.
+        floor_range: (n,) range to the floor plane (z = 0): what a ray that hits nothing
+            sees.
     """
-    import mujoco
 
+    origin: np.ndarray
+    vec: np.ndarray
+    floor_range: np.ndarray
+
+
+def _rays(origin, floor_xy) -> _Rays:
+    """The rays from ``origin`` through floor points ``floor_xy`` (n, 2)."""
     n = len(floor_xy)
     vec = np.empty((n, 3))
     # A tiny offset keeps grid rays off mesh vertices and edges exactly (api-notes.md).
@@ -229,21 +245,148 @@ def _cast(model, data, origin, floor_xy, groups, rng=None, noise: PixelNoise = N
     vec[:, 1] = floor_xy[:, 1] - origin[1] + 0.7e-7
     vec[:, 2] = -origin[2]
     vec /= np.linalg.norm(vec, axis=1, keepdims=True)
+    return _Rays(origin, vec, origin[2] / -vec[:, 2])
+
+
+def _ranges(model, data, rays: _Rays, groups, only=None) -> tuple[np.ndarray, np.ndarray]:
+    """Range along each ray (those ``only`` selects, else all) to the first surface of a
+    geom in ``groups`` (``mj_multiRay``), the floor range where it meets nothing; and
+    the geom it met (-1 for none)."""
+    import mujoco
+
+    vec = rays.vec if only is None else rays.vec[only]
+    n = len(vec)
     geomid = np.full(n, -1, dtype=np.int32)
     dist = np.full(n, -1.0)
     if n:
+        z = rays.origin[2]
         mujoco.mj_multiRay(
-            model, data, origin, vec.ravel(), groups, 1, -1, geomid, dist, None, n, 2 * origin[2]
+            model, data, rays.origin, vec.ravel(), groups, 1, -1, geomid, dist, None, n, 2 * z
         )
-    # A ray that meets nothing sees the floor plane (z = 0) at its floor point.
-    floor_range = origin[2] / -vec[:, 2]
-    dist = np.where(dist >= 0, dist, floor_range)
+    floor = rays.floor_range if only is None else rays.floor_range[only]
+    return np.where(dist >= 0, dist, floor), geomid
+
+
+def _seen(rays: _Rays, dist, rng=None, noise: PixelNoise = NOISE):
+    """What the camera reads of rays meeting the scene at ranges ``dist``: (heights,
+    hit_xy, valid), the hit height above the floor, where it hit, and False for dropped
+    pixels (only with ``rng``, which draws the pixel noise)."""
+    n = len(dist)
     valid = np.ones(n, dtype=bool)
     if rng is not None:
         dist = dist + rng.normal(0.0, noise.range_sigma_m, n)
         valid = rng.random(n) >= noise.dropout
-    pts = origin + vec * dist[:, None]
+    pts = rays.origin + rays.vec * dist[:, None]
     return np.maximum(pts[:, 2], 0.0), pts[:, :2], valid
+
+
+def _cast(model, data, origin, floor_xy, groups, rng=None, noise: PixelNoise = NOISE):
+    """Cast the camera's rays from ``origin`` through floor points ``floor_xy`` (n, 2);
+    :func:`_seen`'s (heights, hit_xy, valid)."""
+    rays = _rays(origin, floor_xy)
+    return _seen(rays, _ranges(model, data, rays, groups)[0], rng, noise)
+
+
+@dataclass(frozen=True)
+class _Movers:
+    """What the camera sees of a model beyond its fixed scenery (object, robot).
+
+    Attributes:
+        scenery: (ngeom + 1,) True for the scenery's geoms (the last entry, for geom id
+            -1, too): a ray that met one of them, or nothing, meets the same without
+            the movers.
+        geoms: (k,) the other geoms the camera sees, the movers.
+        center, radius: (k, 3) the centres of their bounding boxes (geom frames) and (k,)
+            bounding spheres around those boxes, plus a margin.
+        cached: whether the scenery's ranges hold for good (no scenery geom moves) and
+            rays past every sphere may take them (no mover is a plane).
+    """
+
+    scenery: np.ndarray
+    geoms: np.ndarray
+    center: np.ndarray
+    radius: np.ndarray
+    cached: bool
+
+
+_MOVERS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _movers(model) -> _Movers:
+    """The model's :class:`_Movers` (computed once per model)."""
+    import mujoco
+
+    found = _MOVERS.get(model)
+    if found is not None:
+        return found
+    scenery = ray_geoms(model, SCENERY_GROUPS)
+    mask = np.zeros(model.ngeom + 1, bool)
+    mask[scenery] = mask[-1] = True
+    geoms = np.array([g for g in ray_geoms(model, CAMERA_GROUPS) if not mask[g]], np.int64)
+    bodies = model.geom_bodyid[scenery]
+    still = np.all(model.body_weldid[bodies] == 0) and np.all(model.body_mocapid[bodies] < 0)
+    plane = np.any(model.geom_type[geoms] == mujoco.mjtGeom.mjGEOM_PLANE)
+    aabb = model.geom_aabb[geoms]
+    # The margin is far above rounding and far below any geom: the test only has to
+    # keep every ray that might meet a mover.
+    radius = np.linalg.norm(aabb[:, 3:], axis=1) * (1 + 1e-6) + 1e-6
+    found = _Movers(mask, geoms, aabb[:, :3].copy(), radius, bool(still and not plane))
+    _MOVERS[model] = found
+    return found
+
+
+def _camera_ranges(model, data, rays: _Rays, scenery: np.ndarray, grid, pitch: float):
+    """The ranges the camera sees along the rays of a fixed grid (``(x0, y0, n)`` and
+    ``pitch``, as :func:`_grid` lays them out), given their cached ranges to the fixed
+    scenery.
+
+    Only rays that may meet a mover (:func:`_near`) are cast against everything. The
+    others meet none, and ``mj_multiRay`` takes each ray's range as the nearest of its
+    geoms' own ray-geom distances, so theirs is exactly ``scenery``.
+    """
+    movers = _movers(model)
+    near = _near(movers, data, rays, grid, pitch) if movers.cached else None
+    if near is None:
+        return _ranges(model, data, rays, CAMERA_GROUPS)[0]
+    dist = scenery.copy()
+    dist[near] = _ranges(model, data, rays, CAMERA_GROUPS, near)[0]
+    return dist
+
+
+def _near(movers: _Movers, data, rays: _Rays, grid, pitch: float) -> np.ndarray | None:
+    """Indices of the grid's rays that pass through a mover's bounding sphere; None when
+    a sphere reaches the camera's height (then any ray may meet it)."""
+    g = movers.geoms
+    xmat = data.geom_xmat[g].reshape(-1, 3, 3)
+    center = data.geom_xpos[g] + np.einsum("kij,kj->ki", xmat, movers.center)
+    r, o = movers.radius, rays.origin
+    below = o[2] - center[:, 2] - r
+    if np.any(below <= 0):
+        return None
+    # First the pixels of a box around each sphere's shadow on the floor: a ray meets the
+    # sphere at a height z within cz +- r and within r of its centre in x and y; its floor
+    # point is H / (H - z) times as far from below the camera (H its height).
+    stretch = np.stack([o[2] / (below + 2 * r), o[2] / below], 1)[:, :, None]
+    reach = np.stack([center[:, :2] - r[:, None], center[:, :2] + r[:, None]], 1) - o[:2]
+    ends = (reach[:, :, None] * stretch[:, None]).reshape(len(g), 4, 2)
+    x0, y0, n = grid
+    first = np.floor((ends.min(1) + o[:2] - (x0, y0)) / pitch).astype(int).clip(0)
+    last = np.ceil((ends.max(1) + o[:2] - (x0, y0)) / pitch).astype(int).clip(None, n - 1)
+    seen = np.flatnonzero(np.all(first <= last, 1))  # the spheres over the grid
+    box = np.zeros((n, n), bool)
+    for k in seen:
+        box[first[k, 1] : last[k, 1] + 1, first[k, 0] : last[k, 0] + 1] = True
+    inside = np.flatnonzero(box)
+    if not len(inside):  # no mover above the grid
+        return inside
+    # Then the rays among them whose line passes within r of a centre w away: a unit ray
+    # does iff its length along w is at least sqrt(|w|^2 - r^2) (the camera is outside
+    # every sphere). Products written out: a BLAS matmul here would wake its threads.
+    w = center[seen] - o
+    v = rays.vec[inside].T
+    along = w[:, :1] * v[0] + w[:, 1:2] * v[1] + w[:, 2:] * v[2]
+    along -= np.sqrt((w * w).sum(1) - r[seen] ** 2)[:, None]
+    return inside[along.max(0) >= 0]
 
 
 def _grid(center_xy, half: float, pitch: float):
@@ -255,23 +398,40 @@ def _grid(center_xy, half: float, pitch: float):
     return x0, y0, n, np.column_stack([gx.ravel(), gy.ravel()])
 
 
-#: Background images of the empty laboratory, per (model, grid); models are kept alive
-#: by the cache so their ids stay theirs.
+#: The rays of fixed views (the room images), by view: (key, (x0, y0, n), rays).
+_VIEWS: dict = {}
+#: Background images of the empty laboratory (the fixed scenery's ranges and heights),
+#: per (model, view); models are kept alive by the cache so their ids stay theirs.
 _SCENERY: collections.OrderedDict = collections.OrderedDict()
 
 
-def _scenery(model, data, origin, floor_xy, key) -> np.ndarray:
-    """Heights of the fixed scenery (the background image) for these rays, cached by key."""
+def _view(center_xy, half: float, pitch: float):
+    """The key, grid corner and size ``(x0, y0, n)`` and :class:`_Rays` of the camera
+    above ``center_xy`` looking at ``center +- half``, cached by view."""
+    key = (float(center_xy[0]), float(center_xy[1]), float(half), float(pitch))
+    view = _VIEWS.get(key)
+    if view is None:
+        x0, y0, n, floor = _grid(center_xy, half, pitch)
+        origin = np.array([center_xy[0], center_xy[1], CEILING_Z])
+        view = _VIEWS[key] = (key, (x0, y0, n), _rays(origin, floor))
+        while len(_VIEWS) > 4:  # the room at its two pitches is all observe looks at
+            del _VIEWS[next(iter(_VIEWS))]
+    return view
+
+
+def _scenery(model, data, rays: _Rays, key) -> tuple[np.ndarray, np.ndarray]:
+    """Ranges and heights of the fixed scenery (the background image) along these rays,
+    cached by key."""
     k = (id(model), key)
     hit = _SCENERY.get(k)
     if hit is not None and hit[0] is model:
         _SCENERY.move_to_end(k)
         return hit[1]
-    heights = _cast(model, data, origin, floor_xy, SCENERY_GROUPS)[0]
-    _SCENERY[k] = (model, heights)
+    dist = _ranges(model, data, rays, SCENERY_GROUPS)[0]
+    _SCENERY[k] = (model, (dist, _seen(rays, dist)[0]))
     while len(_SCENERY) > 16:
         _SCENERY.popitem(last=False)
-    return heights
+    return _SCENERY[k][1]
 
 
 def take_image(model, data, center_xy, half: float, pitch: float, rng=None) -> Image:
@@ -281,18 +441,18 @@ def take_image(model, data, center_xy, half: float, pitch: float, rng=None) -> I
     through floor point (x0 + i*pitch, y0 + j*pitch). Labels come from
     :func:`segment` (the largest raised blob that is not the robot is the object).
     """
-    origin = np.array([center_xy[0], center_xy[1], CEILING_Z])
-    x0, y0, n, floor = _grid(center_xy, half, pitch)
-    key = (round(center_xy[0], 9), round(center_xy[1], 9), round(half, 9), pitch)
-    background = _scenery(model, data, origin, floor, key)
-    return _segmented(model, data, origin, (x0, y0, n, floor), pitch, background, rng)
+    key, grid, rays = _view(center_xy, half, pitch)
+    scenery, background = _scenery(model, data, rays, key)
+    seen = _seen(rays, _camera_ranges(model, data, rays, scenery, grid, pitch), rng)
+    return _segmented(model, data, grid, pitch, background, seen)
 
 
-def _segmented(model, data, origin, grid, pitch: float, background, rng) -> Image:
-    """The labelled depth image of ``grid`` (:func:`_grid`'s ``x0, y0, n, floor``) seen
-    from ``origin``, raised pixels judged against ``background``'s heights."""
-    x0, y0, n, floor = grid
-    heights, hit_xy, valid = _cast(model, data, origin, floor, CAMERA_GROUPS, rng)
+def _segmented(model, data, grid, pitch: float, background, seen) -> Image:
+    """The labelled depth image of the ``n`` x ``n`` pixels from ``grid = (x0, y0, n)``,
+    from what the camera read (:func:`_seen`), raised pixels judged against
+    ``background``'s heights."""
+    x0, y0, n = grid
+    heights, hit_xy, valid = seen
     raised = (valid & (heights > background + RAISED_Z)).reshape(n, n)
     image = Image(
         heights.reshape(n, n),
@@ -315,9 +475,8 @@ def segment(raised: np.ndarray, image: Image, robot) -> np.ndarray:
         robot: ``(x, y, yaw)`` of the robot base, or None when there is no robot.
     """
     blobs, count = ndimage.label(raised, structure=np.ones((3, 3), bool))
-    labels = np.zeros(raised.shape, np.uint8)
     if count == 0:
-        return labels
+        return np.zeros(raised.shape, np.uint8)
     robot_blobs = set()
     if robot is not None:
         xy = image.hit_xy[raised]
@@ -325,12 +484,13 @@ def segment(raised: np.ndarray, image: Image, robot) -> np.ndarray:
         robot_blobs = set(np.unique(blobs[raised][near]).tolist())
     sizes = np.bincount(blobs.ravel(), minlength=count + 1)
     sizes[0] = 0
+    label_of = np.zeros(count + 1, np.uint8)  # each blob's label, looked up at once
     for b in robot_blobs:
-        labels[blobs == b] = ROBOT
+        label_of[b] = ROBOT
         sizes[b] = 0
     if sizes.max() > 0:
-        labels[blobs == int(np.argmax(sizes))] = OBJECT
-    return labels
+        label_of[int(np.argmax(sizes))] = OBJECT
+    return label_of[blobs]
 
 
 def _robot_pose(model, data) -> tuple[float, float, float] | None:
@@ -356,6 +516,41 @@ class Silhouette:
     edge: np.ndarray  # (k, 2) points of the pixels on the silhouette's edge
 
 
+def _fill_holes(mask: np.ndarray) -> np.ndarray:
+    """``ndimage.binary_fill_holes(mask)``, by labelling instead of its iterated dilation:
+    the background's 4-connected parts that reach no border are the holes."""
+    parts, count = ndimage.label(~mask)
+    outside = np.zeros(count + 1, bool)
+    for edge in (parts[0], parts[-1], parts[:, 0], parts[:, -1]):
+        outside[edge] = True
+    outside[0] = False  # the mask itself
+    return ~outside[parts]
+
+
+def _square(mask: np.ndarray, op) -> np.ndarray:
+    """``op`` over each pixel's 3 x 3 neighbourhood, pixels outside the image unset:
+    ``ndimage.binary_erosion`` (``op`` ``np.logical_and``) or ``binary_dilation``
+    (``np.logical_or``) by a 3 x 3 square, in two 1-D passes."""
+    p = np.zeros((mask.shape[0] + 2, mask.shape[1] + 2), bool)
+    p[1:-1, 1:-1] = mask
+    rows = op(op(p[:, :-2], p[:, 1:-1]), p[:, 2:])
+    return op(op(rows[:-2], rows[1:-1]), rows[2:])
+
+
+def _erode_cross(mask: np.ndarray) -> np.ndarray:
+    """``ndimage.binary_erosion`` by the 4-neighbour cross: a pixel and its 4
+    neighbours set, pixels outside the image unset."""
+    p = np.zeros((mask.shape[0] + 2, mask.shape[1] + 2), bool)
+    p[1:-1, 1:-1] = mask
+    return mask & p[:-2, 1:-1] & p[2:, 1:-1] & p[1:-1, :-2] & p[1:-1, 2:]
+
+
+def _blocks(a: np.ndarray, s: int) -> np.ndarray:
+    """Each pixel of ``a`` as an ``s`` x ``s`` block (``np.kron`` with ones, without its
+    multiplications)."""
+    return np.repeat(np.repeat(a, s, 0), s, 1)
+
+
 def _silhouette(model, data, room: Image, rng) -> tuple[Silhouette, Image]:
     """The window around the room image's object blob, segmented and edge-refined."""
     xy = room.hit_xy[room.labels == OBJECT]
@@ -365,10 +560,17 @@ def _silhouette(model, data, room: Image, rng) -> tuple[Silhouette, Image]:
     half = float(max(hi - lo)) / 2
     origin = np.array([mid[0], mid[1], CEILING_Z])
     x0, y0, n, floor = _grid(mid, half, MID_PIXEL)
-    # The window moves with the object: its background is cast afresh, not cached.
-    background = _cast(model, data, origin, floor, SCENERY_GROUPS)[0]
-    window = _segmented(model, data, origin, (x0, y0, n, floor), MID_PIXEL, background, rng)
-    inside = ndimage.binary_fill_holes(window.labels == OBJECT)
+    rays = _rays(origin, floor)
+    dist, geomid = _ranges(model, data, rays, CAMERA_GROUPS)
+    # The window moves with the object: its background is cast afresh, not cached. A
+    # ray that met the scenery (or nothing) meets the same without the movers (the same
+    # geoms' nearest distance): only those that met a mover are cast again.
+    scenery = dist.copy()
+    mover = np.flatnonzero(~_movers(model).scenery[geomid])
+    scenery[mover] = _ranges(model, data, rays, SCENERY_GROUPS, mover)[0]
+    background = _seen(rays, scenery)[0]
+    window = _segmented(model, data, (x0, y0, n), MID_PIXEL, background, _seen(rays, dist, rng))
+    inside = _fill_holes(window.labels == OBJECT)
     if not inside.any():
         raise SimulationError("overhead vision lost the object in its close-up window")
 
@@ -377,9 +579,7 @@ def _silhouette(model, data, room: Image, rng) -> tuple[Silhouette, Image]:
     # a 4-neighbour outside (a straight edge that crosses a pixel always leaves one; only
     # the silhouette's concave corners, never on its hull, can be missed).
     s = SUBDIVIDE
-    square = np.ones((3, 3), bool)
-    cross = ndimage.generate_binary_structure(2, 1)
-    band = ndimage.binary_dilation(inside, square) & ~ndimage.binary_erosion(inside, cross)
+    band = _square(inside, np.logical_or) & ~_erode_cross(inside)
     rows, cols = np.nonzero(band)
     off = (np.arange(s) - (s - 1) / 2) * FINE_PIXEL
     sub_x = (x0 + cols * MID_PIXEL)[:, None, None] + off[None, None, :]
@@ -395,31 +595,27 @@ def _silhouette(model, data, room: Image, rng) -> tuple[Silhouette, Image]:
     sub_raised = sub_valid & (sub_h > sub_bg + RAISED_Z)
 
     # The fine mask and heights: interior window pixels repeated, edge pixels re-cast.
-    fine = np.kron(inside & ~band, np.ones((s, s), bool))
-    fine_h = np.kron(window.heights, np.ones((s, s)))
+    fine = _blocks(inside & ~band, s)
+    fine_h = _blocks(window.heights, s)
     fr = (rows[:, None, None] * s + np.arange(s)[None, :, None]).repeat(s, 2).ravel()
     fc = (cols[:, None, None] * s + np.arange(s)[None, None, :]).repeat(s, 1).ravel()
     fine[fr, fc] = sub_raised
     fine_h[fr, fc] = sub_h
-    fine = ndimage.binary_fill_holes(fine)
-    blobs, count = ndimage.label(fine, structure=square)
+    fine = _fill_holes(fine)
+    blobs, count = ndimage.label(fine, structure=np.ones((3, 3), bool))
     if count > 1:  # a stray edge pixel of noise: keep the object's blob
         sizes = np.bincount(blobs.ravel())
         sizes[0] = 0
         fine = blobs == int(np.argmax(sizes))
-    edge = fine & ~ndimage.binary_erosion(fine, square)
+    edge = fine & ~_square(fine, np.logical_and)
 
-    fx0, fy0 = x0 + off[0], y0 + off[0]
-
-    def where(mask):
-        r, c = np.nonzero(mask)
-        g = np.column_stack([fx0 + c * FINE_PIXEL, fy0 + r * FINE_PIXEL])
-        scale = (CEILING_Z - fine_h[r, c]) / CEILING_Z
-        # The ray from the camera through floor point g meets height z at this xy.
-        return origin[:2] + (g - origin[:2]) * scale[:, None], scale**2
-
-    points, weights = where(fine)
-    return Silhouette(points, weights, where(edge)[0]), window
+    r, c = np.nonzero(fine)
+    g = np.column_stack([x0 + off[0] + c * FINE_PIXEL, y0 + off[0] + r * FINE_PIXEL])
+    scale = (CEILING_Z - fine_h[r, c]) / CEILING_Z
+    # The ray from the camera through floor point g meets height z at this xy.
+    points = origin[:2] + (g - origin[:2]) * scale[:, None]
+    # The edge pixels are some of the same pixels, in the same (row-major) order.
+    return Silhouette(points, scale**2, points[edge[r, c]]), window
 
 
 def _hull(points: np.ndarray) -> np.ndarray:
