@@ -232,7 +232,7 @@ def sonar_profile(
     (turned about ``pivot``, the believed base position, and shifted). ``height`` is where
     the sonar looks down from (default: :func:`look_height`).
     """
-    near, far = _face(sighting, theta_deg), _face(sighting, theta_deg + 180.0)
+    near, far = sighting.near_face(theta_deg), sighting.near_face(theta_deg + 180.0)
     s = np.arange(-far - 0.01, near + 0.01, PROFILE_STEP)
     if height is None:
         height = look_height(world, sighting, theta_deg, error, pivot)
@@ -246,7 +246,7 @@ def sonar_profile(
 def look_height(world, sighting, theta_deg: float, error=None, pivot=None) -> float:
     """A first look from as high as the arm lifts the sonar: the profile runs from
     :data:`PROFILE_HEIGHT`, or 0.15 m above a taller object's top."""
-    near, far = _face(sighting, theta_deg), _face(sighting, theta_deg + 180.0)
+    near, far = sighting.near_face(theta_deg), sighting.near_face(theta_deg + 180.0)
     s = np.arange(-far - 0.01, near + 0.01, PROFILE_STEP)[:: max(1, int(0.0254 / PROFILE_STEP))]
     ceiling = world.robot.sonar_ceiling(world.robot.preferred_reach)
     origins, _, dists = _down_line(world, sighting, theta_deg, s, ceiling, error, pivot)
@@ -381,27 +381,6 @@ class _Ranger:
         return t0, t1
 
 
-#: The last sighting asked about and its near faces by approach angle (:func:`_face`).
-_FACES: tuple = (None, {})
-
-
-def _face(sighting, theta_deg: float) -> float:
-    """``sighting.near_face(theta_deg)`` (of vision's sighting under a :class:`_Centred`
-    view), remembered for the last sighting asked: an attempt's scans and plan ask for
-    the same four faces ten times, and each answer interpolates round the silhouette."""
-    global _FACES
-    if isinstance(sighting, _Centred):
-        sighting = sighting.sighting
-    seen, faces = _FACES
-    if seen is not sighting:
-        faces = {}
-        _FACES = (sighting, faces)
-    face = faces.get(theta_deg)
-    if face is None:
-        face = faces[theta_deg] = sighting.near_face(theta_deg)
-    return face
-
-
 @dataclass(frozen=True)
 class _Centred:
     """Vision's sighting with its centre moved to where the wrist sonar found the object
@@ -414,7 +393,7 @@ class _Centred:
         return self.sighting.direction(theta_deg)
 
     def near_face(self, theta_deg: float) -> float:
-        return _face(self.sighting, theta_deg)
+        return self.sighting.near_face(theta_deg)
 
 
 def centre_on_object(
@@ -433,13 +412,13 @@ def centre_on_object(
     u = sighting.direction(theta_deg)
     v = np.array([-u[1], u[0]])
     ranger = _Ranger(world, error, pivot, height)
-    left, right = _face(sighting, theta_deg + 90.0), _face(sighting, theta_deg - 90.0)
+    left, right = sighting.near_face(theta_deg + 90.0), sighting.near_face(theta_deg - 90.0)
     across = ranger.extent(center, v, -right - CENTRE_MARGIN, left + CENTRE_MARGIN)
     shift_t = 0.0
     if across is not None:
         shift_t = 0.5 * (across[0] + across[1]) - 0.5 * (left - right)
     line = center + shift_t * v
-    near, far = _face(sighting, theta_deg), _face(sighting, theta_deg + 180.0)
+    near, far = sighting.near_face(theta_deg), sighting.near_face(theta_deg + 180.0)
     along = ranger.extent(line, u, -far - CENTRE_MARGIN, near + CENTRE_MARGIN)
     shift_s = 0.0
     if along is not None:

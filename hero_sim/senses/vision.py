@@ -197,6 +197,9 @@ class Sighting:
     front_share: float = 0.5
     room: Image | None = field(default=None, repr=False)
     window: Image | None = field(default=None, repr=False)
+    # near_face's answers by angle: a grasp's scans and plan ask for the same few faces
+    # again and again, and each answer interpolates round the silhouette.
+    _faces: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def direction(self, theta_deg: float) -> np.ndarray:
         """Unit vector (world x, y) of object-frame angle ``theta_deg``."""
@@ -210,8 +213,12 @@ class Sighting:
         along that direction, so a sonar standing ``d`` beyond it is ``d`` from the
         nearest part of the object facing it.
         """
-        t = float(theta_deg) % 360.0
-        return float(np.interp(t, self.support_deg, self.support_m, period=360.0))
+        face = self._faces.get(theta_deg)
+        if face is None:
+            t = float(theta_deg) % 360.0
+            face = float(np.interp(t, self.support_deg, self.support_m, period=360.0))
+            self._faces[theta_deg] = face
+        return face
 
     def world_point(self, theta_deg: float, distance_m: float) -> np.ndarray:
         """World (x, y) of the point ``distance_m`` beyond the near face along theta."""
