@@ -16,6 +16,7 @@ from __future__ import annotations
 import collections
 import functools
 import math
+import struct
 from dataclasses import dataclass
 
 import mujoco
@@ -46,6 +47,8 @@ ARM_JOINTS = ("shoulder_yaw", "shoulder_pitch", "elbow", "wrist_pitch", "wrist_r
 BASE_JOINTS = ("base_x", "base_y", "base_yaw")
 GRIPPER_OPEN = 0.0445  # metres per finger: 89 mm (3.5 in) between the pads
 _DOWN = (0.0, 0.0, -1.0)
+#: A sonar aim's five numbers as bytes, to compare exactly (signed zeros too).
+_AIM = struct.Struct("5d")
 
 
 def robot_body_ids(model: mujoco.MjModel) -> list[int]:
@@ -545,8 +548,8 @@ class Robot:
         """
         ox, oy, oz, yaw, pitch, horizontal, longest = self._aim(origin, direction, heading)
         reaches = self._reaches(longest) if reach is None else (max(min(reach, longest), 0.12),)
-        arms = self._arms(oz, pitch, horizontal, reaches)
-        ok, base, clear, reachable, reach = self._place(ox, oy, yaw, arms, check)
+        place = self._placer(oz, yaw, pitch, horizontal, reaches, check)
+        ok, base, clear, reachable, reach, _ = place(ox, oy)
         xmat = self.data.site_xmat[self.sonar_site]
         return SonarPose(
             origin=self.data.site_xpos[self.sonar_site].copy(),
@@ -585,11 +588,31 @@ class Robot:
         if np.any(points[:, 2] != points[0, 2]):
             raise ValueError("sonar_down_line: the points must all be at one height")
         _, _, oz, yaw, pitch, horizontal, longest = self._aim(points[0], _DOWN, heading)
-        arms = self._arms(oz, pitch, horizontal, self._reaches(longest))
-        # _place for each point, written out with what the line shares taken once: the
-        # base's heading terms (as _facing computes them), each wrist reach's joints and
-        # robot shape (the fingers do not move), and the joints already held -- the same
-        # operations in the same order on the same numbers, so the same bits.
+        place = self._placer(oz, yaw, pitch, horizontal, self._reaches(longest))
+        site = self.data.site_xpos[self.sonar_site]
+        xmat = self.data.site_xmat[self.sonar_site]
+        for i, (ox, oy, _) in enumerate(points.tolist()):
+            ok[i] = place(ox, oy)[0]
+            origins[i] = site
+            directions[i] = xmat[2], xmat[5], xmat[8]
+        return origins, directions, ok
+
+    def _placer(self, oz, yaw, pitch, horizontal, reaches, check: bool = True):
+        """Sonar poses at height ``oz`` beaming one way (downward ``pitch``, horizontal
+        share ``horizontal``) from a base facing ``yaw``, as ``place(ox, oy) -> (ok, base,
+        clearance, reachable, reach, q)``: the robot is put in the first of ``reaches``
+        whose pose for a sonar at ``(ox, oy)`` the arm reaches and that keeps the margin
+        (not checked without ``check``), else in the clearest (``ok`` False), held there
+        (base and arm joints ``(0, *q, 0)`` set, their velocities zeroed and servo set
+        points moved), after ``mj_kinematics``.
+
+        What the poses share is taken once: the heading's terms (as :meth:`_facing`
+        computes them), each wrist reach's joints (solved when first needed) and robot
+        shape (the fingers do not move), the joints already held and where the scene
+        stands -- the same operations in the same order on the same numbers as posing
+        each alone, so the same bits. A sonar line places hundreds of poses this way;
+        nothing else may move the robot between them.
+        """
         m, d, margin, distance = self.model, self.data, self.margin, self.clearance.distance
         qpos, ctrl = d.qpos, d.ctrl
         (b0, b1, b2), (u0, u1, u2) = self._base_q, self._base_u
@@ -597,15 +620,23 @@ class Robot:
         sh0, sh1 = self._shoulder[0], self._shoulder[1]
         cs0, ss1, ss0, cs1 = c * sh0, s * sh1, s * sh0, c * sh1
         fingers = (float(qpos[self._finger_q[0]]), float(qpos[self._finger_q[1]]))
-        plans = [
-            (r * c, r * s, (0.0, *q, 0.0), reachable, (yaw, *q, *fingers))
-            for _, r, q, reachable in arms
-        ]
+        ls, z = self.tool_length["sonar"], oz - self._shoulder[2]
+        plans: list = []  # per wrist reach tried so far: its joints, shape and base offset
+
+        def plan(j: int):
+            if j == len(plans):
+                reach = reaches[j]
+                r = reach + ls * horizontal  # sonar distance from the shoulder axis, in plane
+                q, reachable = self._plane_ik(r, z, pitch, ls)
+                arm = (0.0, *q, 0.0)
+                plans.append((reach, r * c, r * s, arm, reachable, (yaw, *q, *fingers)))
+            return plans[j]
+
         held = scene = None  # the arm joints in data (velocities zeroed); the scene
 
         def hold(base, arm) -> None:
             nonlocal held, scene
-            if held is None:  # the first pose of the line: what _hold sets, all of it
+            if held is None:  # the first pose: everything a held pose sets
                 self.set_base_pose(*base)
                 self.set_arm(arm)
             else:  # the base's velocities are zero already, and maybe the arm is held
@@ -615,78 +646,26 @@ class Robot:
                     self.set_arm(arm)
             held = arm
             mujoco.mj_kinematics(m, d)
-            if scene is None:  # only the robot moves in a line: the scene stays put
+            if check and scene is None:  # only the robot moves: the scene stays put
                 scene = self.clearance.scene_where(d)
 
-        site = d.site_xpos[self.sonar_site]
-        xmat = d.site_xmat[self.sonar_site]
-        for i, (ox, oy, _) in enumerate(points.tolist()):
+        def place(ox: float, oy: float):
             best = None
-            for rc, rs, arm, reachable, shape in plans:
-                base = (ox - rc - cs0 + ss1, oy - rs - ss0 - cs1, yaw)
+            for j in range(len(reaches)):
+                reach, rc, rs, arm, reachable, shape = plan(j)
+                base = (ox - rc - cs0 + ss1, oy - rs - ss0 - cs1, yaw)  # _facing's sums
                 hold(base, arm)
-                clear = distance(d, margin, shape, base, scene)
+                clear = distance(d, margin, shape, base, scene) if check else margin
                 if reachable and clear >= margin:
-                    ok[i] = True
-                    break
+                    return True, base, clear, reachable, reach, arm[1:4]
                 key = (reachable, clear)
                 if best is None or key > best[0]:
-                    best = (key, base, arm)
-            else:
-                hold(best[1], best[2])
-            origins[i] = site
-            directions[i] = xmat[2], xmat[5], xmat[8]
-        return origins, directions, ok
+                    best = (key, base, arm, reach)
+            (reachable, clear), base, arm, reach = best
+            hold(base, arm)
+            return False, base, clear, reachable, reach, arm[1:4]
 
-    def _arms(self, oz, pitch, horizontal, reaches):
-        """For each wrist reach: ``(reach, r, (q1, q2, q3), reachable)``, the sonar's
-        distance from the shoulder axis and the pitch joints for a sonar at height ``oz``."""
-        ls = self.tool_length["sonar"]
-        arms = []
-        for reach in reaches:
-            r = reach + ls * horizontal  # sonar distance from the shoulder axis, in plane
-            q, reachable = self._plane_ik(r, oz - self._shoulder[2], pitch, ls)
-            arms.append((reach, r, tuple(q), reachable))
-        return arms
-
-    def _place(self, ox, oy, yaw, arms, check: bool):
-        """Put the robot in the first of ``arms`` whose pose for a sonar at ``(ox, oy)``
-        is reachable and keeps the margin (else the clearest, ``ok`` False), then
-        ``mj_kinematics``. Returns ``(ok, base, clearance, reachable, reach)``."""
-        best = None
-        for reach, r, (q1, q2, q3), reachable in arms:
-            base = self._facing((ox, oy), yaw, r)
-            self._hold(base, (q1, q2, q3))
-            if check:
-                q = self.data.qpos
-                shape = (
-                    base[2],
-                    q1,
-                    q2,
-                    q3,
-                    float(q[self._finger_q[0]]),
-                    float(q[self._finger_q[1]]),
-                )
-                clear = self.clearance.distance(self.data, self.margin, shape, base)
-            else:
-                clear = self.margin
-            ok = reachable and clear >= self.margin
-            if ok:
-                return True, base, clear, reachable, reach
-            key = (reachable, clear)
-            if best is None or key > best[0]:
-                best = (key, base, (q1, q2, q3), reach)
-        (reachable, clear), base, q, reach = best
-        self._hold(base, q)
-        return False, base, clear, reachable, reach
-
-    def _hold(self, base, q) -> None:
-        """Base and arm to ``base`` and ``(0, *q, 0)``, held there (velocities zeroed, servo
-        set points moved), then ``mj_kinematics``: a sonar pose as :meth:`pose_sonar`
-        takes it (:meth:`_put` only poses, for reading)."""
-        self.set_base_pose(*base)
-        self.set_arm((0.0, q[0], q[1], q[2], 0.0))
-        mujoco.mj_kinematics(self.model, self.data)
+        return place
 
     @staticmethod
     @functools.lru_cache(maxsize=64)
@@ -773,9 +752,8 @@ class Robot:
         origin, direction, depth = np.zeros((k, 3)), np.zeros((k, 3)), np.zeros(k)
         if k == 0:
             return ok, origin, direction, depth
-        dir_rows = dirs.tolist()
-        poses = self._solve_line(origins.tolist(), dir_rows, heading, None)
-        if poses is None:  # a vertical beam without a heading follows the base: in order
+        aims = self._beam_aims(dirs, heading)
+        if aims is None:  # a vertical beam without a heading follows the base: in order
             for i in range(k):
                 pose = self.pose_sonar(origins[i], dirs[i], heading)
                 ok[i] = pose.ok
@@ -784,6 +762,7 @@ class Robot:
                 origin[i], direction[i] = pose.origin, pose.direction
                 depth[i] = self.contact_depth() if ok[i] else 0.0
             return ok, origin, direction, depth
+        poses = self._solve_line(origins, aims, None)
         cl = self.clearance
         rg = slice(*cl.robot_span)
         xpos, xmat = self.data.geom_xpos, self.data.geom_xmat
@@ -803,25 +782,28 @@ class Robot:
         if scene is None:
             scene = cl.scene_boxes(self.data)
         near = cl.close(gpos, gmat, scene, self.margin + _SLACK_M, "clearance")
-        for i in np.flatnonzero(near | ~np.array([p[0] for p in poses])):
-            pose = self.pose_sonar(origins[i], dirs[i], heading)  # the full search, exact
-            poses[i][0:3] = pose.ok, pose.reach, pose.base
-            if not pose.ok:
+        # These are planned by pose_sonar's full search, exact: pose_sonar(origins[i],
+        # dirs[i], heading) written out, the poses of one aim (a scan line's: one height
+        # and beam) sharing its placer, as they follow one another.
+        aim = place = None
+        for i in np.flatnonzero(near | ~np.array([p[0] for p in poses])).tolist():
+            ox, oy, oz, yaw, pitch, horizontal, longest = self._aim(origins[i], dirs[i], heading)
+            key = _AIM.pack(oz, yaw, pitch, horizontal, longest)  # compared bit for bit
+            if key != aim:
+                aim, place = key, self._placer(oz, yaw, pitch, horizontal, self._reaches(longest))
+            taken, base, _, _, reach, q = place(ox, oy)
+            poses[i][0:3] = taken, reach, base
+            if not taken:
                 continue
-            poses[i][3] = self.arm_qpos[1:4].tolist()
+            poses[i][3] = list(q)
             gpos[i], gmat[i] = xpos[rg], xmat[rg]
-            origin[i], direction[i] = pose.origin, pose.direction
+            origin[i], direction[i] = spos, smat[2::3]
         for i in range(k):
             ok[i] = poses[i][0]
         if targets is not None:
             taken = np.flatnonzero(ok).tolist()
-            points = np.asarray(targets, dtype=float).reshape(-1, 3).tolist()
-            moved = self._solve_line(
-                [points[i] for i in taken],
-                [dir_rows[i] for i in taken],
-                heading,
-                [poses[i][1] for i in taken],
-            )
+            points = np.asarray(targets, dtype=float).reshape(-1, 3)[taken]
+            moved = self._solve_line(points, [aims[i] for i in taken], [poses[i][1] for i in taken])
             qpos[a0], qpos[a4] = 0.0, 0.0
             for i, (_, _, base, q) in zip(taken, moved):
                 bx, by, byaw = base
@@ -844,22 +826,44 @@ class Robot:
             depth[i] = self.contact_depth()
         return ok, origin, direction, depth
 
-    def _solve_line(self, points, directions, heading, reaches):
-        """``[reachable, reach, base, q]`` of sonar poses at ``points`` (lists of 3
-        floats) beaming along ``directions``: :meth:`_aim`, :meth:`_arms` and
+    def _beam_aims(self, directions: np.ndarray, heading) -> list | None:
+        """Per beam of ``directions`` ((k, 3)), what :meth:`_aim` and :meth:`_plane_ik`
+        take from its direction alone: ``(dz, horizontal, yaw, pitch, cos yaw, sin yaw,
+        cos pitch, sin pitch)``, dz of the unit axis. A row with the same bits as the one
+        before shares its terms (the same object: a scan line beams one way). None when
+        a beam is vertical and ``heading`` is None (then the base's own pose sets the
+        heading)."""
+        atan2, cos, hypot, sin, sqrt = math.atan2, math.cos, math.hypot, math.sin, math.sqrt
+        raw = np.ascontiguousarray(directions, dtype=float).tobytes()
+        out: list = []
+        last = aim = None
+        for i, (dx, dy, dz) in enumerate(directions.tolist()):
+            bits = raw[24 * i : 24 * i + 24]
+            if bits != last:
+                norm = sqrt(dx * dx + dy * dy + dz * dz)
+                dx, dy, dz = dx / norm, dy / norm, dz / norm
+                horizontal = hypot(dx, dy)
+                if horizontal > 1e-6:
+                    yaw = atan2(dy, dx)
+                elif heading is None:
+                    return None
+                else:
+                    yaw = heading
+                pitch = atan2(-dz, horizontal)
+                aim = (dz, horizontal, yaw, pitch, cos(yaw), sin(yaw), cos(pitch), sin(pitch))
+                last = bits
+            out.append(aim)
+        return out
+
+    def _solve_line(self, points: np.ndarray, aims: list, reaches):
+        """``[reachable, reach, base, q]`` of sonar poses at ``points`` ((k, 3)) beaming as
+        ``aims`` say (:meth:`_beam_aims`): :meth:`_aim`, :meth:`_plane_ik` and
         :meth:`_facing` from the first wrist reach (or ``reaches[i]``, clamped as
         :meth:`pose_sonar` clamps it), written out in one loop -- the same operations in
         the same order, so the same bits (tests/hero_sim/robot/test_kinematics.py checks
-        it). None when a beam is vertical and ``heading`` is None (then the base's own
-        pose sets the heading)."""
-        acos, atan2, cos, hypot, sin, sqrt = (
-            math.acos,
-            math.atan2,
-            math.cos,
-            math.hypot,
-            math.sin,
-            math.sqrt,
-        )
+        it). A pose at the same height (bit for bit), with the same aim and wrist reach
+        asked as the one before, shares its joints: only the base moves along a line."""
+        acos, atan2, sin, sqrt = math.acos, math.atan2, math.sin, math.sqrt
         ls = self.tool_length["sonar"]
         sh0, sh1, sh2 = self._shoulder
         l1, l2 = self._l1, self._l2
@@ -868,28 +872,29 @@ class Robot:
         el_den = 2.0 * l1 * l2
         limits = self._arm_range[1:4]
         first = _REACHES[0]
+        points = np.ascontiguousarray(points, dtype=float).reshape(-1, 3)
+        z = points[:, 2].copy().view(np.int64)  # heights' bits
+        same_z = [False, *(z[1:] == z[:-1]).tolist()]
         out = []
-        for i, ((ox, oy, oz), (dx, dy, dz)) in enumerate(zip(points, directions)):
-            norm = sqrt(dx * dx + dy * dy + dz * dz)
-            dx, dy, dz = dx / norm, dy / norm, dz / norm
-            horizontal = hypot(dx, dy)
-            if horizontal > 1e-6:
-                yaw = atan2(dy, dx)
-            elif heading is None:
-                return None
-            else:
-                yaw = heading
-            pitch = atan2(-dz, horizontal)
+        last = None  # the aim, reach asked and solution of the pose before
+        for i, (ox, oy, oz) in enumerate(points.tolist()):
+            aim = aims[i]
+            asked = first if reaches is None else reaches[i]
+            if last is not None and same_z[i] and last[0] is aim and last[1] == asked:
+                ok, reach, r, c, s, q = last[2]
+                sx, sy = ox - r * c, oy - r * s
+                base = (sx - c * sh0 + s * sh1, sy - s * sh0 - c * sh1, aim[2])
+                out.append([ok, reach, base, q])
+                continue
+            dz, horizontal, yaw, pitch, c, s, cp, sp = aim
             wz = oz - ls * dz - sh2
             max_r2 = reach2 - wz * wz
             longest = sqrt(max_r2) if max_r2 > 0.0 else 0.0
-            reach = max(min(first if reaches is None else reaches[i], longest), 0.12)
+            reach = max(min(asked, longest), 0.12)
             r = reach + ls * horizontal
-            c, s = cos(yaw), sin(yaw)
             sx, sy = ox - r * c, oy - r * s
             base = (sx - c * sh0 + s * sh1, sy - s * sh0 - c * sh1, yaw)
             # _plane_ik(r, oz - sh2, pitch, ls)
-            cp, sp = cos(pitch), sin(pitch)
             wr, wz = r - ls * cp, oz - sh2 + ls * sp
             cos_el = (wr * wr + wz * wz - el_num - l2 * l2) / el_den
             ok = -1.0 <= cos_el <= 1.0
@@ -902,6 +907,7 @@ class Robot:
                     ok = False
                     q[j] = min(hi, max(lo, q[j]))
             out.append([ok, reach, base, q])
+            last = (aim, asked, (ok, reach, r, c, s, q))
         return out
 
     def contact_depth(self) -> float:

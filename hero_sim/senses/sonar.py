@@ -234,6 +234,15 @@ class _Cache:
 
 
 _CACHES: dict[BeamModel, _Cache] = {}
+_LAST: list = [None, None]  # the beam model asked for last, and its cache
+
+
+def _cache(beam: BeamModel) -> _Cache:
+    """The beam's :class:`_Cache`. The model is frozen, so the last one asked for is
+    known by identity: hashing its eleven fields cost more than a ping's noise draws."""
+    if _LAST[0] is not beam:
+        _LAST[:] = beam, _CACHES.get(beam) or _CACHES.setdefault(beam, _Cache(beam))
+    return _LAST[1]
 
 
 def ping(
@@ -266,7 +275,7 @@ def ping(
     """
     if noise and rng is None:
         raise ValueError("ping(noise=True) needs rng, a numpy.random.Generator")
-    cache = _CACHES.get(beam) or _CACHES.setdefault(beam, _Cache(beam))
+    cache = _cache(beam)
     origin = np.asarray(origin, dtype=float)
     frame = beam_frame(direction, side)
     if noise:
@@ -323,7 +332,7 @@ def ping_many(
     """
     if noise and rng is None:
         raise ValueError("ping_many(noise=True) needs rng, a numpy.random.Generator")
-    cache = _CACHES.get(beam) or _CACHES.setdefault(beam, _Cache(beam))
+    cache = _cache(beam)
     origins = np.asarray(origins, dtype=float).reshape(-1, 3)
     k = len(origins)
     if k == 0:
@@ -365,16 +374,19 @@ def ping_many(
     beams = frames[:, :, 2].copy()
     frac, const = beam.range_noise_frac, beam.range_noise_in * INCH
     out = []
-    for i in range(k):
+    dropout = beam.dropout
+    # Iterating the arrays gives the rows that indexing them would, with less Python.
+    for origin, axis, rays, d, e, h, r, g in zip(
+        origins, beams, dirs, dist, echo, heard, ranges, geoms
+    ):
         rng_m: float | None = None
         geom = -1
-        if heard[i] and not (noise and rng.random() < beam.dropout):
-            rng_m = ranges[i]
-            geom = geoms[i]
+        if h and not (noise and rng.random() < dropout):
+            rng_m, geom = r, g
             if noise:
                 sigma = frac * rng_m + const
                 rng_m = max(0.0, rng_m + sigma * float(rng.standard_normal()))
-        out.append(_ping(origins[i], beams[i], rng_m, dirs[i], dist[i], echo[i], geom))
+        out.append(_ping(origin, axis, rng_m, rays, d, e, geom))
     return out
 
 
