@@ -233,13 +233,9 @@ class ApproachRecognizeEnv(gym.Env):
         return m_to_in(math.hypot(dx, dy)), (math.degrees(math.atan2(dy, dx)) - k.axis_deg) % 360
 
     def _info(self, **extra) -> dict:
-        costs = np.array(
-            [
-                0.0 if self._known[i] else self.probe.cost(n)
-                for i, n in enumerate(self.feature_names)
-            ],
-            np.float64,
-        )
+        unknown = [n for i, n in enumerate(self.feature_names) if not self._known[i]]
+        costs = np.zeros(len(self.feature_names), np.float64)
+        costs[self._known == 0] = self.probe.costs(unknown)
         return {"action_mask": self._mask(), "costs": costs, "object": self.probe.name, **extra}
 
     def _mask(self) -> np.ndarray:

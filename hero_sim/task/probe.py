@@ -739,6 +739,25 @@ class RobotProbe:
                 return 0.0
             return float(f.cost) + self._move_seconds(self._sensing_target(f)[0])
 
+    def costs(self, features: Sequence[str]) -> list[float]:
+        """:meth:`cost` of each of ``features``, the move to each sensing position
+        worked out once (three features share a position, and an env step prices all
+        72)."""
+        with self.env.timed("probe"):
+            moves: dict = {}
+            out = []
+            for name in features:
+                f = self._by_name[name]
+                if f.group_key in self._paid:
+                    out.append(0.0)
+                    continue
+                at = self.env.positions[name]
+                move = moves.get(at)
+                if move is None:
+                    move = moves[at] = self._move_seconds(self._sensing_target(f)[0])
+                out.append(float(f.cost) + move)
+            return out
+
     def measure(self, feature: str) -> Measurement:
         with self.env.timed("probe"):
             return self._measure(feature)

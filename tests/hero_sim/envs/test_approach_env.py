@@ -81,6 +81,20 @@ def test_mask_cost_and_reward_follow_the_card(env):
     assert info["success"] and term and reward == pytest.approx(-info["seconds"])
 
 
+def test_info_costs_are_each_features_own_price(env):
+    """info["costs"] prices every feature from where the robot stands (one move per
+    sensing position), exactly as the probe prices it alone, 0 for the known."""
+    env.reset(seed=5, options={"object": "soda-can-upright"})
+    base = env.unwrapped
+    for action in (base.feature_names.index("Height@6in,90deg"), 0):
+        _, _, _, _, info = env.step(action)
+        one_by_one = [
+            0.0 if base._known[i] else base.probe.cost(n) for i, n in enumerate(base.feature_names)
+        ]
+        assert info["costs"].tolist() == one_by_one
+        assert (info["costs"] == 0).sum() >= 3 and (info["costs"] > 0).sum() > 40
+
+
 def test_a_masked_action_is_a_no_op(env):
     obs, info = env.reset(seed=0)
     env.step(0)
