@@ -584,6 +584,15 @@ def _contacts_for(world) -> _Contacts:
     return cached
 
 
+def _segment(a, b):
+    """``s -> a + (b - a) * s`` for 3-D points, as a tuple of Python floats: the same
+    IEEE operations per coordinate as numpy's, without its per-call overhead (a goal is
+    made every controller update)."""
+    ax, ay, az = (float(v) for v in a)
+    dx, dy, dz = (float(bv) - float(av) for av, bv in zip(a, b))
+    return lambda s: (ax + dx * s, ay + dy * s, az + dz * s)
+
+
 def _smooth(t: float) -> float:
     """Minimum-jerk-like 0..1 ramp (smoothstep), so the servos never see a step."""
     t = min(max(t, 0.0), 1.0)
@@ -612,7 +621,9 @@ class _Run:
     def __init__(self, world, plan: GraspPlan, on_frame=None, believed=None, offsets=None):
         self.world, self.plan = world, plan
         self.believed = believed  # the base pose the robot thinks it has (plans in it)
-        self.offsets = np.zeros(5) if offsets is None else np.asarray(offsets, float)
+        # Python floats: the per-update commands below are 5-element sums, where numpy's
+        # per-call overhead costs more than the arithmetic (the same IEEE additions).
+        self.offsets = (0.0,) * 5 if offsets is None else tuple(float(v) for v in offsets)
         self.on_frame = on_frame  # called with the data every FRAME_UPDATES updates
         self.m, self.d = world.model, world.data
         self.robot = world.robot
@@ -620,7 +631,7 @@ class _Run:
         self.steps = 0
         self.updates = 0
         self._ik_point = self._cmd_point = None  # the goal last solved and commanded
-        self._ik_q = np.zeros(5)
+        self._ik_q = [0.0] * 5
         self._cmd_extra = 0.0
         self.pushed = False  # the approach stopped because the object was pushed
         self.depth = 0.0
@@ -632,23 +643,22 @@ class _Run:
     # -- stepping
     def step(self, n_updates: int, target=None) -> None:
         """Run ``n_updates`` controller updates; ``target(k)`` gives pinch-site goals."""
+        m, d, robot, on_frame, mj_step = self.m, self.d, self.robot, self.on_frame, mujoco.mj_step
         for k in range(n_updates):
             if target is not None:
                 point, extra = target(k + 1)
                 if point is not self._ik_point:  # a held goal is solved once
-                    q, _ = self.robot.arm_ik(
-                        point, self.plan.pitch, self.plan.roll, base=self.believed
-                    )
-                    self._ik_point, self._ik_q = point, np.asarray(q) + self.offsets
+                    q, _ = robot.arm_ik(point, self.plan.pitch, self.plan.roll, base=self.believed)
+                    self._ik_point = point
+                    self._ik_q = [qi + oi for qi, oi in zip(q, self.offsets)]
                 if extra or point is not self._cmd_point or self._cmd_extra:
-                    q = self._ik_q.copy()
-                    q[0] += extra
-                    self.robot.command_arm(q)
+                    q = self._ik_q
+                    robot.command_arm([q[0] + extra, *q[1:]])
                     self._cmd_point, self._cmd_extra = point, extra
-            mujoco.mj_step(self.m, self.d, nstep=CONTROL_STEPS)
+            mj_step(m, d, CONTROL_STEPS)
             self.updates += 1
-            if self.on_frame is not None and self.updates % FRAME_UPDATES == 0:
-                self.on_frame(self.d)
+            if on_frame is not None and self.updates % FRAME_UPDATES == 0:
+                on_frame(d)
         self.steps += n_updates * CONTROL_STEPS
 
     def updates_for(self, seconds: float) -> int:
@@ -656,7 +666,8 @@ class _Run:
 
     def move(self, a: np.ndarray, b: np.ndarray, seconds: float) -> None:
         n = self.updates_for(seconds)
-        self.step(n, lambda k: (a + (b - a) * _smooth(k / n), 0.0))
+        along = _segment(a, b)
+        self.step(n, lambda k: (along(_smooth(k / n)), 0.0))
 
     def approach(self, a: np.ndarray, b: np.ndarray, seconds: float) -> bool:
         """Move the pinch site from ``a`` to ``b``; True if the hand was blocked.
@@ -669,8 +680,9 @@ class _Run:
         n = self.updates_for(seconds)
         self.contacts.touched = False
         self.pushed = False
+        along = _segment(a, b)
         for k in range(1, n + 1):
-            goal = a + (b - a) * _smooth(k / n)
+            goal = along(_smooth(k / n))
             self.step(1, lambda _k, g=goal: (g, 0.0))
             if self.contacts.robot_push(self.m, self.d) > BLOCK_N:
                 # Hold the joints where they are (the set points the arm had reached).
@@ -952,13 +964,11 @@ def run_grasp(
     # Lift straight up.
     top = plan.grasp + np.array([0.0, 0.0, LIFT])
     n_lift = run.updates_for(T_LIFT)
+    rising = _segment(plan.grasp, top)
     for chunk in range(3):
         run.step(
             n_lift // 3,
-            lambda k, c0=chunk: (
-                plan.grasp + (top - plan.grasp) * _smooth((c0 * (n_lift // 3) + k) / n_lift),
-                0.0,
-            ),
+            lambda k, c0=chunk: (rising(_smooth((c0 * (n_lift // 3) + k) / n_lift)), 0.0),
         )
         seen = run.look()
     run.squeeze()
