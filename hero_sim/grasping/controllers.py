@@ -624,6 +624,8 @@ class _Run:
         # Python floats: the per-update commands below are 5-element sums, where numpy's
         # per-call overhead costs more than the arithmetic (the same IEEE additions).
         self.offsets = (0.0,) * 5 if offsets is None else tuple(float(v) for v in offsets)
+        if len(self.offsets) != 5:
+            raise ValueError(f"arm tracking offsets: 5 joint values, not {len(self.offsets)}")
         self.on_frame = on_frame  # called with the data every FRAME_UPDATES updates
         self.m, self.d = world.model, world.data
         self.robot = world.robot

@@ -565,10 +565,10 @@ class Robot:
         """:meth:`pose_sonar` with the beam straight down for each of ``points`` (all at
         one height), the base facing ``heading``: the poses of a wrist-sonar line scan.
 
-        The arm's joints for each wrist reach are solved once for the whole line (they
-        depend only on the height), so each point only places the base and checks the
-        clearance; the answers are :meth:`pose_sonar`'s, by construction (the same
-        arithmetic in the same order).
+        The arm's joints for each wrist reach are solved at most once for the whole line,
+        the first time that reach is tried (they depend only on the height), so each
+        point only places the base and checks the clearance; the answers are
+        :meth:`pose_sonar`'s, by construction (the same arithmetic in the same order).
 
         Returns:
             ``(origins, directions, ok)``: (k, 3) where the sonar really is and where it
@@ -724,7 +724,8 @@ class Robot:
         clearance: every robot geom's bounding box against every scene geom's, for all
         poses at once; only a pose whose boxes come within the margin (or that the
         arm cannot reach from its first wrist reach) is planned again by
-        :meth:`pose_sonar` itself, which measures those pairs with ``mj_geomDistance``;
+        the full search of :meth:`pose_sonar` (through the same placer), which measures
+        those pairs with ``mj_geomDistance``;
         and only a taken pose whose boxes overlap goes through ``mj_collision`` (boxes
         apart cannot be in contact). The robot is left in one of the poses; its
         velocities and servo set points are not touched, so the caller parks it.

@@ -213,11 +213,13 @@ class Sighting:
         along that direction, so a sonar standing ``d`` beyond it is ``d`` from the
         nearest part of the object facing it.
         """
-        face = self._faces.get(theta_deg)
+        t = float(theta_deg)
+        # setdefault: a sighting unpickled from before the memo existed has none yet.
+        faces = self.__dict__.setdefault("_faces", {})
+        face = faces.get(t)
         if face is None:
-            t = float(theta_deg) % 360.0
-            face = float(np.interp(t, self.support_deg, self.support_m, period=360.0))
-            self._faces[theta_deg] = face
+            face = float(np.interp(t % 360.0, self.support_deg, self.support_m, period=360.0))
+            faces[t] = face
         return face
 
     def world_point(self, theta_deg: float, distance_m: float) -> np.ndarray:
@@ -408,8 +410,10 @@ def _grid(center_xy, half: float, pitch: float):
 #: The rays of fixed views (the room images), by view: (key, (x0, y0, n), rays).
 _VIEWS: dict = {}
 #: Background images of the empty laboratory (the fixed scenery's ranges and heights),
-#: per (model, view); models are kept alive by the cache so their ids stay theirs.
+#: per (model, view); models are kept alive by the cache so their ids stay theirs. At
+#: most 16 entries and :data:`_SCENERY_BYTES` (a fine room image's entry is 16 MB).
 _SCENERY: collections.OrderedDict = collections.OrderedDict()
+_SCENERY_BYTES = 64 * 2**20
 
 
 def _view(center_xy, half: float, pitch: float):
@@ -436,7 +440,10 @@ def _scenery(model, data, rays: _Rays, key) -> tuple[np.ndarray, np.ndarray]:
         return hit[1]
     dist = _ranges(model, data, rays, SCENERY_GROUPS)[0]
     _SCENERY[k] = (model, (dist, _seen(rays, dist)[0]))
-    while len(_SCENERY) > 16:
+    while len(_SCENERY) > 1 and (
+        len(_SCENERY) > 16
+        or sum(d.nbytes + h.nbytes for _, (d, h) in _SCENERY.values()) > _SCENERY_BYTES
+    ):
         _SCENERY.popitem(last=False)
     return _SCENERY[k][1]
 
@@ -569,7 +576,7 @@ def _silhouette(model, data, room: Image, rng) -> tuple[Silhouette, Image]:
     x0, y0, n, floor = _grid(mid, half, MID_PIXEL)
     rays = _rays(origin, floor)
     dist, geomid = _ranges(model, data, rays, CAMERA_GROUPS)
-    # The window moves with the object: its background is cast afresh, not cached. A
+    # The window moves with the object: its background is not cached but cast here. A
     # ray that met the scenery (or nothing) meets the same without the movers (the same
     # geoms' nearest distance): only those that met a mover are cast again.
     scenery = dist.copy()

@@ -204,3 +204,16 @@ def test_centring_extent_is_the_outermost_of_a_full_scan(referee, yaw):
                 seen += got is not None
     assert seen >= 6  # most scans see the box; the one beyond it sees nothing
     world.place_object()
+
+
+def test_arm_offsets_of_the_wrong_length_are_refused(referee):
+    """Five arm joints, five tracking offsets: a shorter tuple is a clear error, not a
+    silent broadcast or an index error deep in the controller."""
+    from hero_sim.grasping.noise import ExecutionError
+
+    world = referee.world("soda-can-upright")
+    world.place_object()
+    error = ExecutionError(base=(0.0, 0.0, 0.0), joints=(0.002,))
+    with pytest.raises(ValueError, match="5 joint values"):
+        run_grasp(world, "Front-Wrap", 0, referee.sighting("soda-can-upright"), error=error)
+    world.place_object()

@@ -98,3 +98,22 @@ def test_window_background_is_a_fresh_scenery_cast(world):
     scenery[mover] = vision._ranges(m, d, rays, vision.SCENERY_GROUPS, mover)[0]
     assert np.array_equal(scenery, vision._ranges(m, d, rays, vision.SCENERY_GROUPS)[0])
     world.place_object()
+
+
+def test_near_face_memo_answers_like_the_support_function():
+    """The memo keys by the angle's value: numpy angles and angles past 360 give the
+    interpolated support, and a sighting pickled without the memo still answers."""
+    import pickle
+
+    s = vision.Sighting(
+        center=(0.0, 0.0),
+        axis_deg=0.0,
+        robot_pose=(0.0, 0.0, 0.0),
+        support_deg=np.arange(0.0, 360.0, 90.0),
+        support_m=np.array([0.1, 0.2, 0.3, 0.4]),
+    )
+    assert s.near_face(np.float64(45.0)) == pytest.approx(0.15)
+    assert s.near_face(np.array(90.0)) == s.near_face(450.0) == pytest.approx(0.2)
+    old = pickle.loads(pickle.dumps(s))
+    del old.__dict__["_faces"]  # as a sighting pickled before the memo existed
+    assert old.near_face(315.0) == pytest.approx(0.25)
