@@ -291,29 +291,19 @@ def _down_line(world, sighting, theta_deg, s, height, error, pivot, offset=0.0):
     return origins, beams, dists
 
 
-def _displaced(point, error: ExecutionError, pivot) -> tuple[float, float, float]:
-    """Where a point planned in the believed frame really is: turned by the heading
-    error about ``pivot`` (the believed base position) and shifted by the position error."""
-    dx, dy, dyaw = error.base
-    px, py = (point[0], point[1]) if pivot is None else (pivot[0], pivot[1])
-    c, s = math.cos(dyaw), math.sin(dyaw)
-    rx, ry = point[0] - px, point[1] - py
-    return (px + c * rx - s * ry + dx, py + s * rx + c * ry + dy, point[2])
-
-
 def _displacer(error: ExecutionError | None, pivot):
-    """:func:`_displaced` for the many points of one scan, as ``(x, y) -> (x, y)``: the
-    turn's cosine and sine are taken once (the same arithmetic, so the same bits); None
-    when there is no error to displace by."""
+    """Where points planned in the believed frame really are, as ``(x, y) -> (x, y)``:
+    turned by the heading error about ``pivot`` (the believed base position; None: about
+    each point itself) and shifted by the position error. The turn's cosine and sine are
+    taken once for the many points of a scan. None when there is no error."""
     if error is None or error.is_zero:
         return None
-    if pivot is None:  # turned about the point itself
-        return lambda x, y: _displaced((x, y, 0.0), error, None)[:2]
     dx, dy, dyaw = error.base
-    px, py = pivot[0], pivot[1]
     c, s = math.cos(dyaw), math.sin(dyaw)
+    fixed = None if pivot is None else (pivot[0], pivot[1])
 
     def displace(x: float, y: float) -> tuple[float, float]:
+        px, py = (x, y) if fixed is None else fixed
         rx, ry = x - px, y - py
         return px + c * rx - s * ry + dx, py + s * rx + c * ry + dy
 

@@ -733,11 +733,7 @@ class RobotProbe:
 
     # ------------------------------------------------------------------ Probe
     def cost(self, feature: str) -> float:
-        with self.env.timed("probe"):
-            f = self._by_name[feature]
-            if f.group_key in self._paid:
-                return 0.0
-            return float(f.cost) + self._move_seconds(self._sensing_target(f)[0])
+        return self.costs([feature])[0]
 
     def costs(self, features: Sequence[str]) -> list[float]:
         """:meth:`cost` of each of ``features``, the move to each sensing position
