@@ -21,6 +21,12 @@ agent warms caches for another), checks that every repetition gives the same epi
 and adds the median and the best of the repetitions' steps per CPU second: on a shared
 machine whose speed swings, the best is the figure least inflated by other jobs.
 
+``--against DIR`` (with ``--repeat N``) is before and after in one run: each agent's N
+alone runs alternate with N runs of the same script importing another checkout's code
+(``PYTHONPATH=DIR``, e.g. a ``git worktree`` of an older commit), so both meet the same
+phases of the machine; it prints both medians, their ratio, and whether the other
+checkout gives the same episodes.
+
 ``--replay`` runs CS-ID3 through the env on the replayed stream of the scenario's first
 run (order 0, start 0; training until convergence, then the test pass) and prints its
 figures beside the built-in runner's for the same run.
@@ -30,6 +36,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -106,18 +113,51 @@ def bench_agent(name: str, scenario, episodes: int, seed: int, error_cost: float
 SPEED_KEYS = ("wall_seconds", "steps_per_second", "cpu_seconds", "steps_per_cpu_second")
 
 
-def repeated(name: str, args, times: int) -> list[dict]:
-    """``times`` runs of agent ``name`` alone, each in a fresh process (this script)."""
-    runs = []
+def alone(name: str, args, code: str | None = None) -> dict:
+    """One run of agent ``name`` by itself in a fresh process (this script), importing
+    the code at ``code`` (a checkout's root, put first on ``PYTHONPATH``) or this one."""
+    env = dict(os.environ)
+    if code is not None:
+        env["PYTHONPATH"] = os.pathsep.join([str(Path(code).resolve()), env.get("PYTHONPATH", "")])
     with tempfile.TemporaryDirectory() as tmp:
-        for i in range(times):
-            out = Path(tmp) / f"rep{i}"
-            cmd = [sys.executable, __file__, "--scenario", args.scenario, "--agents", name]
-            cmd += ["--episodes", str(args.episodes), "--seed", str(args.seed)]
-            cmd += ["--error-cost", str(args.error_cost), "--out", str(out), "--no-plot"]
-            subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-            runs.append(json.loads(out.with_suffix(".json").read_text())["agents"][0])
-    return runs
+        out = Path(tmp) / "run"
+        cmd = [sys.executable, __file__, "--scenario", args.scenario, "--agents", name]
+        cmd += ["--episodes", str(args.episodes), "--seed", str(args.seed)]
+        cmd += ["--error-cost", str(args.error_cost), "--out", str(out), "--no-plot"]
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, env=env)
+        return json.loads(out.with_suffix(".json").read_text())["agents"][0]
+
+
+def repeated(name: str, args, times: int) -> tuple[list[dict], list[dict]]:
+    """``times`` runs of agent ``name`` alone, and as many with ``args.against``'s code
+    (none without it), alternating: this checkout, the other, this, the other..."""
+    ours, theirs = [], []
+    for _ in range(times):
+        ours.append(alone(name, args))
+        if args.against:
+            theirs.append(alone(name, args, args.against))
+    return ours, theirs
+
+
+def speed_summary(runs: list[dict], reference: dict) -> dict:
+    """Steps per CPU second of ``runs``: each, median, best; and whether every run gave
+    the episodes of ``reference`` (a result without its speed keys)."""
+    rates = [x["steps_per_cpu_second"] or 0.0 for x in runs]
+    return {
+        "steps_per_cpu_second": rates,
+        "median": statistics.median(rates),
+        "best": max(rates),
+        "same_episodes": all(without_speed(x) == reference for x in runs),
+    }
+
+
+def print_speed(label: str, s: dict) -> None:
+    print(
+        f"{label:8} median {s['median']:6.1f}  best {s['best']:6.1f}  "
+        f"(runs: {', '.join(f'{x:.1f}' for x in s['steps_per_cpu_second'])}; "
+        f"{'the same episodes every run' if s['same_episodes'] else 'EPISODES DIFFER'})",
+        flush=True,
+    )
 
 
 def without_speed(r: dict) -> dict:
@@ -172,10 +212,20 @@ def main() -> None:
         metavar="N",
         help="run each agent N more times alone, each in a fresh process, for speed figures",
     )
+    ap.add_argument(
+        "--against",
+        metavar="DIR",
+        help="with --repeat: alternate each alone run with one importing the code of the "
+        "checkout at DIR (before and after in one run)",
+    )
     ap.add_argument("--no-plot", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.replay and args.repeat:
         ap.error("--repeat times the benchmark; --replay only compares figures")
+    if args.against and not args.repeat:
+        ap.error("--against needs --repeat N: it alternates N alone runs of each checkout")
+    if args.against and not (Path(args.against) / "hero_sim" / "__init__.py").is_file():
+        ap.error(f"--against {args.against}: not a checkout of this project (no hero_sim/ there)")
     scenario = load_scenario(args.scenario)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -209,22 +259,19 @@ def main() -> None:
         )
     if args.repeat > 0:
         print(f"\nsteps per CPU second, each agent alone in a fresh process, {args.repeat} runs:")
+        if args.against:
+            print(f"(alternating with the code at {args.against}: 'other' below)")
         for r in results:
-            runs = repeated(r["agent"], args, args.repeat)
-            rates = [x["steps_per_cpu_second"] or 0.0 for x in runs]
-            same = all(without_speed(x) == without_speed(r) for x in runs)
-            r["alone"] = alone = {
-                "steps_per_cpu_second": rates,
-                "median": statistics.median(rates),
-                "best": max(rates),
-                "same_episodes": same,
-            }
-            print(
-                f"{r['agent']:8} median {alone['median']:6.1f}  best {alone['best']:6.1f}  "
-                f"(runs: {', '.join(f'{x:.1f}' for x in rates)}; "
-                f"{'the same episodes every run' if same else 'EPISODES DIFFER between runs'})",
-                flush=True,
-            )
+            ours, theirs = repeated(r["agent"], args, args.repeat)
+            episodes = without_speed(r)
+            r["alone"] = speed_summary(ours, episodes)
+            print_speed(r["agent"], r["alone"])
+            if args.against:
+                # Same episodes as this checkout's: the other code answers the same.
+                r["against"] = dict(speed_summary(theirs, episodes), code=str(args.against))
+                print_speed("  other", r["against"])
+                ratio = r["alone"]["median"] / r["against"]["median"]
+                print(f"  this / other, medians: {ratio:.2f}", flush=True)
     doc = {
         "scenario": scenario.name,
         "seed": args.seed,
