@@ -233,9 +233,11 @@ class ApproachRecognizeEnv(gym.Env):
         return m_to_in(math.hypot(dx, dy)), (math.degrees(math.atan2(dy, dx)) - k.axis_deg) % 360
 
     def _info(self, **extra) -> dict:
-        unknown = [n for i, n in enumerate(self.feature_names) if not self._known[i]]
+        unknown = self._known == 0
         costs = np.zeros(len(self.feature_names), np.float64)
-        costs[self._known == 0] = self.probe.costs(unknown)
+        costs[unknown] = self.probe.costs(
+            [n for n, u in zip(self.feature_names, unknown.tolist()) if u]
+        )
         return {"action_mask": self._mask(), "costs": costs, "object": self.probe.name, **extra}
 
     def _mask(self) -> np.ndarray:

@@ -736,9 +736,10 @@ class RobotProbe:
         return self.costs([feature])[0]
 
     def costs(self, features: Sequence[str]) -> list[float]:
-        """:meth:`cost` of each of ``features``, the move to each sensing position
-        worked out once (three features share a position, and an env step prices all
-        72)."""
+        """What measuring each of ``features`` would cost from where the robot stands: its
+        procedure's seconds plus the move to its sensing position, 0 once its procedure
+        ran here. Each position's move is worked out once (three features share one, and
+        an env step prices all 72)."""
         with self.env.timed("probe"):
             moves: dict = {}
             out = []
