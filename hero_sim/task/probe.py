@@ -767,7 +767,7 @@ class RobotProbe:
         target, label = self._sensing_target(f)
         move = self._move(target, label)
         observer = self.env.observer
-        values, pings = self.env.sense(self.state, group, self.rng, want_pings=observer is not None)
+        values, pings = self._read(group, want_pings=observer is not None)
         self._paid.add(group)
         self.procedures.append(group)
         self.values.update(values)
@@ -779,6 +779,10 @@ class RobotProbe:
             cost=float(f.cost) + move,
             details={"procedure": group, "move_seconds": move},
         )
+
+    def _read(self, group: str, want_pings: bool) -> tuple[dict, list]:
+        """Run procedure instance ``group`` here: (its values, its pings)."""
+        return self.env.sense(self.state, group, self.rng, want_pings=want_pings)
 
     def _emit_sensing(self, group, pings, values, feature, cost) -> None:
         """Pings, the sonar's motion and the measurement, for a recording."""

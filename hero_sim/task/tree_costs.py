@@ -33,9 +33,12 @@ def compare_trees(spec, env: RobotEnvironment, learner) -> dict:
       that object.
 
     Every node of a tree is priced from where the robot would stand after the tests above
-    it (:meth:`RobotProbe.cost_after`), as CS-HERO prices its choices; each tree then
-    classifies every training object once through a fresh probe from the run's start
-    pose, paying sensing and moving costs. Many position-dependent features carry the
+    it (:meth:`RobotProbe.cost_after`), as CS-HERO prices its choices. Each tree then
+    classifies every training object once from the run's start pose, moving and paying
+    as the robot would (:class:`RecordedProbe`), and reading its values from that
+    object's complete description: both measures' trees are judged on the very same
+    readings (a paired comparison, which the sensing noise of fresh readings would
+    blur), and nothing is sensed twice. Many position-dependent features carry the
     same information (a Height seen from 0 or from 90 deg) and a tree breaks such ties by
     candidate order; so that declaration order (which knows nothing of costs) decides
     neither tree, both are built over the same ``TREE_ORDERS`` random candidate orders and
@@ -45,11 +48,13 @@ def compare_trees(spec, env: RobotEnvironment, learner) -> dict:
     slugs = list(dict.fromkeys(spec.scenario.training))
     learned = {e.name: e.label for e in learner.library.examples if e.label}
     complete = Library(env.features)
+    described: dict[str, dict] = {}
     for j, slug in enumerate(slugs):
         p = RobotProbe(env, slug, spec.start, np.random.default_rng([spec.seed, 7, j]))
         state = ObjectState(p, ObjectRecord(index=0, name=slug))
         while (f := state.next_of_all(env.features)) is not None:
             state.measure(f)
+        described[slug] = dict(state.values)
         if slug in learned:
             complete.add(Example(values=dict(state.values), label=learned[slug], name=slug))
 
@@ -70,15 +75,28 @@ def compare_trees(spec, env: RobotEnvironment, learner) -> dict:
                     candidates=candidates,
                     tolerance=0.0,
                 )
-                probes = (
-                    RobotProbe(env, s, spec.start, np.random.default_rng([spec.seed, 4, k, j]))
-                    for j, s in enumerate(slugs)
-                )
+                probes = (RecordedProbe(env, s, spec.start, described[s]) for s in slugs)
                 costs.append(tree_cost(tree, lib, probes, fallback="nearest"))
             res[measure] = float(np.mean(costs))
         res["reduction"] = (1.0 - res["i2/c"] / res["i"]) if res["i"] else None
         out[which] = res
     return out
+
+
+class RecordedProbe(RobotProbe):
+    """A what-if probe at the nominal placement that moves and pays as the robot would,
+    but reads each procedure's values from a description already measured on the same
+    object (``values``: feature name -> value, as a complete tour left it) instead of
+    sensing again. A feature the description lacks (not measurable there) stays
+    unknown, as it did when the description was measured."""
+
+    def __init__(self, env: RobotEnvironment, slug: str, start, values: dict):
+        self._recorded = dict(values)
+        super().__init__(env, slug, start, np.random.default_rng(0))
+
+    def _read(self, group: str, want_pings: bool) -> tuple[dict, list]:
+        by_name = self._by_name
+        return {n: v for n, v in self._recorded.items() if by_name[n].group_key == group}, []
 
 
 def full_tour_cost(env: RobotEnvironment, slug: str, start: tuple[float, float]) -> float:
