@@ -24,6 +24,12 @@ longer prepared up front, live grasp physics); it uses only APIs that main has t
 
     python tools/bench_sonar.py --run expanded
 
+``--against DIR --repeat N`` is before and after in one run: N run phases in fresh
+processes with this checkout's code alternating with N importing the checkout at ``DIR``
+(this, the other, this, ...); it prints every run, both medians and their ratios::
+
+    python tools/bench_sonar.py --run expanded --against ../old-checkout --repeat 3
+
 The machine is shared: figures are best-of and median-of-N of wall time, and the median
 of this thread's CPU time (which other jobs on the machine do not inflate); compare
 engines within one run.
@@ -32,8 +38,12 @@ engines within one run.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -230,7 +240,7 @@ def rest(slug: str, repeats: int) -> None:
     )
 
 
-def run_phase(scenario: str) -> None:
+def run_phase(scenario: str, json_out: str | None = None) -> None:
     import hero_sim
     from hero_sim.scenarios import load_scenario
     from hero_sim.scenarios.robot import execute_run, prepare_knowledge
@@ -274,6 +284,50 @@ def run_phase(scenario: str) -> None:
         f"({sensing / max(cpu, 1e-9):.0%} of the run), per ping {1e6 * sensing / n:.0f} us, "
         f"per procedure instance {1e3 * sensing / k:.1f} ms"
     )
+    if json_out:
+        figures = {
+            "code": str(Path(hero_sim.__file__).parent),
+            "prepared_s": prepared,
+            "wall_s": out["wall_seconds"],
+            "cpu_s": cpu,
+            "sensing_cpu_s": sensing,
+            "objects": out["objects"],
+            "procedures": count["procedures"],
+            "pings": count["pings"],
+        }
+        Path(json_out).write_text(json.dumps(figures))
+
+
+def run_phase_against(scenario: str, other: str, repeat: int) -> None:
+    """``repeat`` run phases of this checkout alternating with as many of ``other``'s,
+    each in a fresh process; prints each run, both medians and the ratios."""
+    runs: dict[str, list[dict]] = {"this": [], "other": []}
+    for _ in range(repeat):
+        for which, code in (("this", None), ("other", other)):
+            env = dict(os.environ)
+            if code is not None:
+                env["PYTHONPATH"] = os.pathsep.join(
+                    [str(Path(code).resolve()), env.get("PYTHONPATH", "")]
+                )
+            with tempfile.TemporaryDirectory() as tmp:
+                out = Path(tmp) / "run.json"
+                cmd = [sys.executable, __file__, "--run", scenario, "--json", str(out)]
+                subprocess.run(cmd, check=True, env=env)
+                runs[which].append(json.loads(out.read_text()))
+    keys = ("wall_s", "cpu_s", "sensing_cpu_s")
+    med = {w: {k: statistics.median(r[k] for r in rs) for k in keys} for w, rs in runs.items()}
+    print(f"\n{scenario} run phase, {repeat} runs each, alternating (medians):")
+    for w, rs in runs.items():
+        r0 = rs[0]
+        cpus = ", ".join(f"{r['cpu_s']:.1f}" for r in rs)
+        print(
+            f"  {w:5s} {r0['code']}: CPU {cpus} s "
+            f"(median {med[w]['cpu_s']:.1f}), wall median {med[w]['wall_s']:.1f} s, sensing "
+            f"median {med[w]['sensing_cpu_s']:.1f} s; {r0['objects']} objects, "
+            f"{r0['procedures']} procedure instances, {r0['pings']} pings"
+        )
+    for key, what in (("cpu_s", "CPU"), ("wall_s", "wall"), ("sensing_cpu_s", "sensing CPU")):
+        print(f"  other / this, {what}: {med['other'][key] / max(med['this'][key], 1e-9):.2f}x")
 
 
 def main() -> None:
@@ -284,9 +338,23 @@ def main() -> None:
     )
     ap.add_argument("--quick", action="store_true", help="ray rates and sweeps only")
     ap.add_argument("--run", metavar="SCENARIO", help="only time a robot scenario's run phase")
+    ap.add_argument(
+        "--against",
+        metavar="DIR",
+        help="with --run: alternate with run phases importing the checkout at DIR",
+    )
+    ap.add_argument("--repeat", type=int, default=3, help="with --against: runs of each")
+    ap.add_argument("--json", metavar="FILE", help=argparse.SUPPRESS)  # --against's children
     args = ap.parse_args()
+    if args.against and not args.run:
+        ap.error("--against needs --run SCENARIO")
+    if args.against and not (Path(args.against) / "hero_sim" / "__init__.py").is_file():
+        ap.error(f"--against {args.against}: not a checkout of this project (no hero_sim/ there)")
+    if args.run and args.against:
+        run_phase_against(args.run, args.against, max(1, args.repeat))
+        return
     if args.run:
-        run_phase(args.run)
+        run_phase(args.run, args.json)
         return
     from hero_sim.senses import raycast
 

@@ -66,7 +66,7 @@ def compare_trees(spec, env: RobotEnvironment, learner) -> dict:
         res = {}
         for measure in ("i2/c", "i"):
             costs = []
-            for k, candidates in enumerate(orders):
+            for candidates in orders:
                 start = RobotProbe(env, slugs[0], spec.start, np.random.default_rng(0))
                 tree = build_tree(
                     lib,

@@ -25,6 +25,7 @@ centre of the placed visual mesh's footprint (its bounding rectangle) at (x, y).
 
 from __future__ import annotations
 
+import functools
 import math
 
 import mujoco
@@ -234,6 +235,16 @@ def _rest_origin(obj: ObjectSpec, rot: np.ndarray) -> np.ndarray:
     return np.array([-centre[0], -centre[1], -lowest])
 
 
+@functools.lru_cache(maxsize=256)
+def _rest_terms(obj: ObjectSpec) -> tuple[np.ndarray, np.ndarray]:
+    """``obj``'s placement rotation and rest origin (read-only): they depend on the object
+    alone, and every reset of a world places it again (several times per sensing step)."""
+    rot = placement_rotation(obj)
+    origin = _rest_origin(obj, rot)
+    rot.flags.writeable = origin.flags.writeable = False
+    return rot, origin
+
+
 def rest_qpos(obj: ObjectSpec, x: float = 0.0, y: float = 0.0, yaw_deg: float = 0.0) -> np.ndarray:
     """Free-joint qpos (x, y, z, qw, qx, qy, qz) resting ``obj`` on the floor z = 0.
 
@@ -242,8 +253,7 @@ def rest_qpos(obj: ObjectSpec, x: float = 0.0, y: float = 0.0, yaw_deg: float = 
         x, y: world position in metres of the footprint centre.
         yaw_deg: rotation about world z of the object frame (its 0 deg axis).
     """
-    rot = placement_rotation(obj)
-    origin = _rest_origin(obj, rot)
+    rot, origin = _rest_terms(obj)
     yaw = _rz(yaw_deg)
     pos = yaw @ origin + np.array([x, y, 0.0])
     quat = np.zeros(4)

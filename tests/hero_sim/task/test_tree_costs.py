@@ -50,9 +50,7 @@ def test_a_recorded_probe_pays_and_reads_what_the_live_robot_does(described):
     for seed in range(3):  # a few candidate orders: different trees, different paths
         order = list(np.random.default_rng(seed).permutation(names))
         start = RobotProbe(env, "soda-can-upright", START, np.random.default_rng(0))
-        tree = build_tree(
-            lib, get_measure("i2/c"), path_cost_fn=start.cost_after, candidates=order
-        )
+        tree = build_tree(lib, get_measure("i2/c"), path_cost_fn=start.cost_after, candidates=order)
         for slug, label in OBJECTS.items():
             live = classify(tree, lib, RobotProbe(env, slug, START, np.random.default_rng(1)))
             recorded = classify(tree, lib, RecordedProbe(env, slug, START, values[slug]))
