@@ -27,6 +27,7 @@ def test_doc_scenario_loads(path):
     [
         ("expanded_lookahead", {"learners", "params"}),
         ("expanded_error_cost", {"params"}),
+        ("expanded_lookahead_error_cost", {"learners", "params", "compare_trees"}),
     ],
 )
 def test_expanded_variants_run_expanded_as_bundled(name, differs):
@@ -40,3 +41,17 @@ def test_expanded_variants_run_expanded_as_bundled(name, differs):
         if getattr(variant, f.name) != getattr(bundled, f.name)
     }
     assert changed == differs | {"name", "source", "description"}
+
+
+def test_the_fixed_world_expanded_varies_nothing_but_the_sonar_noise():
+    """The run phase compared across checkouts (docs/benchmarks.md): the bundled
+    `expanded` with the world held still, as it was bundled at 05183d2."""
+    fixed = load_scenario(str(DOCS / "expanded_fixed_world.toml"))
+    bundled = load_scenario("expanded")
+    assert fixed.noise and not fixed.execution_noise and fixed.orders == 4
+    assert fixed.placement_yaw == 0.0 and fixed.failure_effects == "reset"
+    assert (fixed.training, fixed.test, fixed.compare_trees) == (
+        bundled.training,
+        bundled.test,
+        bundled.compare_trees,
+    )
