@@ -25,9 +25,8 @@ def test_doc_scenario_loads(path):
 @pytest.mark.parametrize(
     "name, differs",
     [
-        ("expanded_lookahead", {"learners", "params"}),
-        ("expanded_error_cost", {"params"}),
-        ("expanded_lookahead_error_cost", {"learners", "params", "compare_trees"}),
+        ("expanded_lookahead", {"params"}),
+        ("expanded_error_cost", {"learners", "params"}),
     ],
 )
 def test_expanded_variants_run_expanded_as_bundled(name, differs):
