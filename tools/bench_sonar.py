@@ -302,13 +302,12 @@ def run_phase_against(scenario: str, other: str, repeat: int) -> None:
     """``repeat`` run phases of this checkout alternating with as many of ``other``'s,
     each in a fresh process; prints each run, both medians and the ratios."""
     runs: dict[str, list[dict]] = {"this": [], "other": []}
+    this = Path(__file__).resolve().parents[1]  # this script's checkout, whatever is installed
     for _ in range(repeat):
-        for which, code in (("this", None), ("other", other)):
+        for which, code in (("this", this), ("other", Path(other).resolve())):
             env = dict(os.environ)
-            if code is not None:
-                env["PYTHONPATH"] = os.pathsep.join(
-                    [str(Path(code).resolve()), env.get("PYTHONPATH", "")]
-                )
+            parts = [str(code), *filter(None, env.get("PYTHONPATH", "").split(os.pathsep))]
+            env["PYTHONPATH"] = os.pathsep.join(parts)
             with tempfile.TemporaryDirectory() as tmp:
                 out = Path(tmp) / "run.json"
                 cmd = [sys.executable, __file__, "--run", scenario, "--json", str(out)]
@@ -327,7 +326,8 @@ def run_phase_against(scenario: str, other: str, repeat: int) -> None:
             f"{r0['procedures']} procedure instances, {r0['pings']} pings"
         )
     for key, what in (("cpu_s", "CPU"), ("wall_s", "wall"), ("sensing_cpu_s", "sensing CPU")):
-        print(f"  other / this, {what}: {med['other'][key] / max(med['this'][key], 1e-9):.2f}x")
+        ratio = med["other"][key] / max(med["this"][key], 1e-9)
+        print(f"  other / this, {what}: {ratio:.2f}x (above 1: this checkout is faster)")
 
 
 def main() -> None:
@@ -343,15 +343,19 @@ def main() -> None:
         metavar="DIR",
         help="with --run: alternate with run phases importing the checkout at DIR",
     )
-    ap.add_argument("--repeat", type=int, default=3, help="with --against: runs of each")
+    ap.add_argument("--repeat", type=int, help="with --against: runs of each (default 3)")
     ap.add_argument("--json", metavar="FILE", help=argparse.SUPPRESS)  # --against's children
     args = ap.parse_args()
     if args.against and not args.run:
         ap.error("--against needs --run SCENARIO")
     if args.against and not (Path(args.against) / "hero_sim" / "__init__.py").is_file():
         ap.error(f"--against {args.against}: not a checkout of this project (no hero_sim/ there)")
+    if args.repeat is not None and not args.against:
+        ap.error("--repeat N goes with --against DIR (the runs of each checkout)")
+    if args.repeat is not None and args.repeat < 1:
+        ap.error(f"--repeat {args.repeat}: at least 1 run of each checkout")
     if args.run and args.against:
-        run_phase_against(args.run, args.against, max(1, args.repeat))
+        run_phase_against(args.run, args.against, args.repeat or 3)
         return
     if args.run:
         run_phase(args.run, args.json)

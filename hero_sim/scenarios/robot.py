@@ -17,8 +17,8 @@ index, ``n`` the test pass, ``k`` a grasp attempt's index on its presentation):
   test pass ``n`` (with ``j`` for ``i``);
 * the execution error of the ``k``-th grasp attempt on a presentation (base x, y, yaw,
   then the five arm joints): ``default_rng([seed, 9, phase, o, s, i, k])``;
-* the tree comparison's descriptions and candidate orders: ``[seed, 7, j]``,
-  ``[seed, 4, k, j]`` and ``[seed, 6, o, s]`` (:mod:`hero_sim.task.tree_costs`).
+* the tree comparison's descriptions and candidate orders: ``[seed, 7, j]`` and
+  ``[seed, 6, o, s]`` (:mod:`hero_sim.task.tree_costs`).
 
 Every learner thus meets the same objects in the same order at the same placements with
 the same noise draws.

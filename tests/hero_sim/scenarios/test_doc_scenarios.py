@@ -49,8 +49,13 @@ def test_the_fixed_world_expanded_varies_nothing_but_the_sonar_noise():
     bundled = load_scenario("expanded")
     assert fixed.noise and not fixed.execution_noise and fixed.orders == 4
     assert fixed.placement_yaw == 0.0 and fixed.failure_effects == "reset"
-    assert (fixed.training, fixed.test, fixed.compare_trees) == (
-        bundled.training,
-        bundled.test,
-        bundled.compare_trees,
-    )
+    assert tuple(fixed.learners) == ("cs-id3",) and not fixed.params
+    changed = {
+        f.name
+        for f in dataclasses.fields(bundled)
+        if getattr(fixed, f.name) != getattr(bundled, f.name)
+    }
+    assert changed == {"name", "source", "description", "learners", "params", "orders"} | {
+        "placement_yaw",
+        "execution_noise",
+    }
