@@ -334,9 +334,11 @@ def _movers(model) -> _Movers:
     geoms = np.array([g for g in ray_geoms(model, CAMERA_GROUPS) if not mask[g]], np.int64)
     bodies = model.geom_bodyid[scenery]
     # Read only, to know whether the scenery's ranges may be cached: every scenery body
-    # welded to the world and none a mocap body (which a user could move between images).
-    # Nothing here holds or moves a body; in the robot's scene nmocap is 0 and the one
-    # equality couples the two finger joints.
+    # fixed to the world in the kinematic tree (``body_weldid``: the body it is rigidly
+    # attached to through no joint; not an equality weld) and none a mocap body (which a
+    # user could move between images). Nothing here holds or moves a body: in the
+    # robot's scene nmocap is 0 and the one equality couples the two finger joints
+    # (tests/hero_sim/grasping/test_grasping.py checks both).
     still = np.all(model.body_weldid[bodies] == 0) and np.all(model.body_mocapid[bodies] < 0)
     plane = np.any(model.geom_type[geoms] == mujoco.mjtGeom.mjGEOM_PLANE)
     aabb = model.geom_aabb[geoms]

@@ -56,31 +56,47 @@ def compare_trees(spec, env: RobotEnvironment, learner) -> dict:
             state.measure(f)
         described[slug] = dict(state.values)
         if slug in learned:
-            complete.add(Example(values=dict(state.values), label=learned[slug], name=slug))
+            complete.add(Example(values=described[slug], label=learned[slug], name=slug))
 
     names = [f.name for f in env.features]
     rng = np.random.default_rng([spec.seed, 6, spec.order_index, spec.start_index])
     orders = [list(rng.permutation(names)) for _ in range(TREE_ORDERS)]
     out: dict = {}
     for which, lib in (("library", learner.library), ("complete", complete)):
-        res = {}
-        for measure in ("i2/c", "i"):
-            costs = []
-            for candidates in orders:
-                start = RobotProbe(env, slugs[0], spec.start, np.random.default_rng(0))
-                tree = build_tree(
-                    lib,
-                    get_measure(measure),
-                    path_cost_fn=start.cost_after,
-                    candidates=candidates,
-                    tolerance=0.0,
-                )
-                probes = (RecordedProbe(env, s, spec.start, described[s]) for s in slugs)
-                costs.append(tree_cost(tree, lib, probes, fallback="nearest"))
-            res[measure] = float(np.mean(costs))
+        res = {
+            measure: mean_tree_cost(
+                env,
+                lib,
+                measure,
+                orders,
+                slugs,
+                spec.start,
+                lambda s: RecordedProbe(env, s, spec.start, described[s]),
+            )
+            for measure in ("i2/c", "i")
+        }
         res["reduction"] = (1.0 - res["i2/c"] / res["i"]) if res["i"] else None
         out[which] = res
     return out
+
+
+def mean_tree_cost(env, lib, measure: str, orders, slugs, start, probe_of) -> float:
+    """The mean over candidate ``orders`` of what a batch tree built from ``lib`` with
+    ``measure`` pays to classify each of ``slugs`` once from ``start``, through
+    ``probe_of(slug)``; every node priced from where the robot would stand
+    (:meth:`RobotProbe.cost_after` of a probe of ``slugs[0]``)."""
+    costs = []
+    for candidates in orders:
+        first = RobotProbe(env, slugs[0], start, np.random.default_rng(0))
+        tree = build_tree(
+            lib,
+            get_measure(measure),
+            path_cost_fn=first.cost_after,
+            candidates=candidates,
+            tolerance=0.0,
+        )
+        costs.append(tree_cost(tree, lib, map(probe_of, slugs), fallback="nearest"))
+    return float(np.mean(costs))
 
 
 class RecordedProbe(RobotProbe):
@@ -91,12 +107,13 @@ class RecordedProbe(RobotProbe):
     unknown, as it did when the description was measured."""
 
     def __init__(self, env: RobotEnvironment, slug: str, start, values: dict):
-        self._recorded = dict(values)
         super().__init__(env, slug, start, np.random.default_rng(0))
+        self._recorded: dict[str, dict] = {}  # procedure instance -> its values
+        for name, value in values.items():
+            self._recorded.setdefault(self._by_name[name].group_key, {})[name] = value
 
     def _read(self, group: str, want_pings: bool) -> tuple[dict, list]:
-        by_name = self._by_name
-        return {n: v for n, v in self._recorded.items() if by_name[n].group_key == group}, []
+        return dict(self._recorded.get(group, {})), []
 
 
 def full_tour_cost(env: RobotEnvironment, slug: str, start: tuple[float, float]) -> float:

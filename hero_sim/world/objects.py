@@ -220,8 +220,7 @@ def _lowest(piece: CollisionPiece, rot: np.ndarray) -> float:
 def placed_bounds(obj: ObjectSpec) -> tuple[np.ndarray, np.ndarray]:
     """(lo, hi) corners in metres of the placed visual mesh in the object frame at yaw 0
     (origin: footprint centre on the floor)."""
-    rot = placement_rotation(obj)
-    origin = _rest_origin(obj, rot)
+    rot, origin = _rest_terms(obj)
     pts = geometry(obj).vertices @ rot.T + origin
     return pts.min(axis=0), pts.max(axis=0)
 

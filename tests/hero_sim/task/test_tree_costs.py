@@ -11,9 +11,9 @@ import pytest
 from cslearn.framework import ObjectRecord, ObjectState
 from cslearn.library import Example, Library
 from cslearn.measures import get_measure
-from cslearn.tree import build_tree, classify, tree_cost
+from cslearn.tree import build_tree, classify
 from hero_sim.task.probe import RobotEnvironment, RobotProbe
-from hero_sim.task.tree_costs import TREE_ORDERS, RecordedProbe, compare_trees
+from hero_sim.task.tree_costs import TREE_ORDERS, RecordedProbe, compare_trees, mean_tree_cost
 from hero_sim.world.catalog import TRAINING, get_object
 
 pytestmark = pytest.mark.physics  # MuJoCo ray casting
@@ -112,20 +112,13 @@ def test_compare_trees_gives_what_live_probes_give_and_senses_only_the_tours(
     names = [f.name for f in env.features]
     rng = np.random.default_rng([0, 6, 0, 0])
     orders = [list(rng.permutation(names)) for _ in range(TREE_ORDERS)]
+
+    def live(slug):
+        return RobotProbe(env, slug, START, np.random.default_rng(1))
+
     for measure in ("i2/c", "i"):
-        costs = []
-        for candidates in orders:
-            start = RobotProbe(env, OBJECTS[0], START, np.random.default_rng(0))
-            tree = build_tree(
-                lib,
-                get_measure(measure),
-                path_cost_fn=start.cost_after,
-                candidates=candidates,
-                tolerance=0.0,
-            )
-            live = (RobotProbe(env, s, START, np.random.default_rng(1)) for s in OBJECTS)
-            costs.append(tree_cost(tree, lib, live, fallback="nearest"))
-        assert out["complete"][measure] == pytest.approx(float(np.mean(costs)), rel=1e-12)
+        expected = mean_tree_cost(env, lib, measure, orders, OBJECTS, START, live)
+        assert out["complete"][measure] == pytest.approx(expected, rel=1e-12)
         assert out["library"][measure] == pytest.approx(out["complete"][measure], rel=1e-12)
     res = out["complete"]
     assert res["reduction"] == pytest.approx(1.0 - res["i2/c"] / res["i"])
