@@ -1,6 +1,9 @@
 """The files hero_sim ships as package data: the MJCF robot and scene, the object meshes,
-the bundled scenarios and the paper's tables (test and report data only).
+the scenarios and the paper's tables (test and report data only).
 
+The robot and meshes live in the repository's ``models/``, the scenarios in
+``scenarios/`` (bundled ones at the top, the docs' experiments in ``experiments/``);
+``models`` and ``scenarios`` here are symlinks to them, and the wheel holds copies.
 Everything is read through :mod:`importlib.resources`, so an installed wheel works exactly
 as a checkout does. MuJoCo needs real file names, so the package must be installed
 unzipped (pip's default).
@@ -16,7 +19,8 @@ from __future__ import annotations
 from importlib import resources
 from pathlib import Path
 
-__all__ = ["ASSETS_DIR", "MODELS_DIR", "HERO_DIR", "OBJECTS_DIR", "SCENARIOS_DIR", "PAPER_DIR",
+__all__ = ["ASSETS_DIR", "MODELS_DIR", "HERO_DIR", "OBJECTS_DIR", "SCENARIOS_DIR",
+           "EXPERIMENTS_DIR", "PAPER_DIR",
            "scene_xml", "robot_xml", "scenario_file", "bundled_scenarios"]
 
 
@@ -33,6 +37,7 @@ MODELS_DIR = ASSETS_DIR / "models"
 HERO_DIR = MODELS_DIR / "hero"
 OBJECTS_DIR = MODELS_DIR / "objects"
 SCENARIOS_DIR = ASSETS_DIR / "scenarios"
+EXPERIMENTS_DIR = SCENARIOS_DIR / "experiments"
 PAPER_DIR = ASSETS_DIR / "paper"
 
 

@@ -56,7 +56,7 @@ class Material:
         crush_n: normal force (N) of one pad above which a wall of it dents, buckles or
             crushes (the ``crushed`` rule on the measured pad forces).
 
-    Values and their sources: ``hero_sim/assets/models/hero/README.md`` ("Materials").
+    Values and their sources: ``models/hero/README.md`` ("Materials").
     """
 
     name: str

@@ -1,4 +1,4 @@
-"""The scenario files the docs run (docs/scenarios/*.toml) load, and the expanded
+"""The experiment scenarios the docs run (scenarios/experiments/*.toml) load, and the expanded
 variants differ from the bundled `expanded` only where their comments say."""
 
 import dataclasses
@@ -8,8 +8,8 @@ import pytest
 
 from hero_sim.scenarios import load_scenario
 
-DOCS = Path(__file__).resolve().parents[3] / "docs" / "scenarios"
-FILES = sorted(DOCS.glob("*.toml"))
+EXPERIMENTS = Path(__file__).resolve().parents[3] / "scenarios" / "experiments"
+FILES = sorted(EXPERIMENTS.glob("*.toml"))
 
 
 def test_the_docs_have_scenario_files():
@@ -32,7 +32,7 @@ def test_doc_scenario_loads(path):
 def test_expanded_variants_run_expanded_as_bundled(name, differs):
     """Same seed, orders, placements and noise as `cshero run expanded`: the comparison
     in docs/results.md is run by run."""
-    variant = load_scenario(str(DOCS / f"{name}.toml"))
+    variant = load_scenario(str(EXPERIMENTS / f"{name}.toml"))
     bundled = load_scenario("expanded")
     changed = {
         f.name
@@ -45,7 +45,7 @@ def test_expanded_variants_run_expanded_as_bundled(name, differs):
 def test_the_fixed_world_expanded_varies_nothing_but_the_sonar_noise():
     """The run phase compared across checkouts (docs/benchmarks.md): the bundled
     `expanded` with the world held still, as it was bundled at 05183d2."""
-    fixed = load_scenario(str(DOCS / "expanded_fixed_world.toml"))
+    fixed = load_scenario(str(EXPERIMENTS / "expanded_fixed_world.toml"))
     bundled = load_scenario("expanded")
     assert fixed.noise and not fixed.execution_noise and fixed.orders == 4
     assert fixed.placement_yaw == 0.0 and fixed.failure_effects == "reset"
