@@ -25,17 +25,21 @@ Placement and facing (angles in the object frame of ``docs/design.md``, before y
   may have its opening up, down, or sideways (then ``facing`` says which side, and its
   long own z axis lies at ``facing - 90``).
 
-Table 7's grasp labels are test data and are deliberately not stored here.
+The catalog's objects, materials and per-shape defaults are data:
+``models/objects/catalog.toml``, beside the meshes it describes. Table 7's grasp labels
+are test data and are deliberately not stored there.
 """
 
 from __future__ import annotations
 
 import math
+import tomllib
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, replace
 from typing import Any
 
 from cslearn.errors import UnknownNameError
+from hero_sim.assets import OBJECTS_DIR
 from hero_sim.errors import ScenarioError
 from hero_sim.robot.kinematics import reach
 
@@ -63,38 +67,6 @@ class Material:
     pad_friction: float
     floor_friction: float
     crush_n: float
-
-
-#: The material table (sources in models/hero/README.md, "Materials").
-MATERIALS: dict[str, Material] = {
-    m.name: m
-    for m in (
-        Material("aluminium", pad_friction=0.7, floor_friction=0.35, crush_n=25.0),
-        Material("PET", pad_friction=0.6, floor_friction=0.3, crush_n=20.0),
-        Material("polypropylene", pad_friction=0.5, floor_friction=0.3, crush_n=60.0),
-        Material("polystyrene foam", pad_friction=0.8, floor_friction=0.45, crush_n=12.0),
-        Material("cardboard", pad_friction=0.7, floor_friction=0.45, crush_n=40.0),
-        Material("paper", pad_friction=0.6, floor_friction=0.4, crush_n=25.0),
-    )
-}
-#: The material of a user object that names none, by shape.
-DEFAULT_MATERIAL: dict[str, str] = {
-    "cup": "polypropylene",
-    "can": "aluminium",
-    "bottle": "PET",
-    "box": "cardboard",
-    "open-box": "cardboard",
-}
-
-# Default walls for user objects that give no mass or wall: (wall in inches,
-# areal density in kg/m^2 of the wall). Reasons in models/objects/README.md.
-WALLS: dict[str, tuple[float, float]] = {
-    "cup": (0.08, 1.9),  # polypropylene tumbler wall, 2 mm at ~950 kg/m^3
-    "can": (0.004, 0.30),  # aluminium can, ~0.1 mm wall at 2700 kg/m^3 (+ thicker ends)
-    "bottle": (0.012, 0.55),  # PET bottle, ~0.4 mm at 1380 kg/m^3
-    "box": (0.118, 0.55),  # single-wall corrugated board, 3 mm
-    "open-box": (0.118, 0.55),
-}
 
 
 @dataclass(frozen=True)
@@ -167,427 +139,60 @@ class ObjectSpec:
         return (d, d, self.height)
 
 
-def _cup(slug, key, placement, height, top, bottom, wall, base, mass, facing=0.0, text=""):
-    opening = {"upright": "up", "upside-down": "down", "lying": "side"}[placement]
-    return ObjectSpec(
-        slug,
-        "cup",
-        placement,
-        key,
-        mass,
-        height=height,
-        top_diameter=top,
-        bottom_diameter=bottom,
-        wall=wall,
-        bottom=base,
-        facing=facing,
-        opening=opening,
-        description=text,
-    )
+_CUP_OPENING = {"upright": "up", "upside-down": "down", "lying": "side"}
+_NUMBERS = ("height", "diameter", "top_diameter", "bottom_diameter", "wall", "bottom", "mass")
+_NUMBERS += ("contents_mass",)
 
 
-def _can(
-    slug, key, shape, placement, height, diameter, wall, mass, facing=0.0, contents=0.0, text=""
-):
+def _placed(entry: Mapping[str, Any], objects: Mapping[str, Mapping[str, Any]]) -> ObjectSpec:
+    """One ``[[placements]]`` entry of the catalog file with its physical object's data."""
+    physical = objects[entry["object"]]
+    shape, placement = physical["shape"], entry["placement"]
+    dims: dict[str, Any] = {k: float(v) for k, v in physical.items() if k in _NUMBERS}
+    if "size" in physical:
+        dims["size"] = tuple(float(v) for v in physical["size"])
     return ObjectSpec(
-        slug,
+        entry["slug"],
         shape,
         placement,
-        key,
-        mass,
-        height=height,
-        diameter=diameter,
-        wall=wall,
-        facing=facing,
-        contents_mass=contents,
-        description=text,
+        entry["object"],
+        facing=float(entry.get("facing", 0.0)),
+        opening=_CUP_OPENING[placement] if shape == "cup" else entry.get("opening"),
+        description=entry["text"],
+        material=physical["material"],
+        **dims,
     )
 
 
-def _box(slug, key, shape, placement, size, mass, wall=0.118, facing=0.0, opening=None, text=""):
-    return ObjectSpec(
-        slug,
-        shape,
-        placement,
-        key,
-        mass,
-        size=size,
-        wall=wall,
-        facing=facing,
-        opening=opening,
-        description=text,
-    )
+# The catalog's data: models/objects/catalog.toml (package data, beside the meshes).
+with (OBJECTS_DIR / "catalog.toml").open("rb") as _file:
+    _DATA: dict[str, Any] = tomllib.load(_file)
 
-
-# Dimensions and masses: sources and reasoning in models/objects/README.md.
-_OPEN_BOX = dict(key="open-box-9x4x5", shape="open-box", size=(5.0, 4.0, 9.0), mass=0.060)
-_MAG_BOX = dict(key="magazine-box-9x4x7", shape="open-box", size=(7.0, 4.0, 9.0), mass=0.080)
-
-_ALL_SHAPES: tuple[ObjectSpec, ...] = (
-    # --- training objects (Table 7) ---
-    _cup(
-        "coffee-cup-8oz",
-        "coffee-cup-8oz",
-        "upright",
-        3.1,
-        3.5,
-        2.1,
-        0.09,
-        0.12,
-        0.004,
-        text="8 oz. Styrofoam coffee cup",
-    ),
-    _can(
-        "soda-can-upright",
-        "soda-can-12oz",
-        "can",
-        "upright",
-        4.83,
-        2.6,
-        0.004,
-        0.015,
-        text="12 oz. soda can (upright)",
-    ),
-    _can(
-        "soda-can-lying",
-        "soda-can-12oz",
-        "can",
-        "lying",
-        4.83,
-        2.6,
-        0.004,
-        0.015,
-        text="12 oz. soda can (lying down)",
-    ),
-    _cup(
-        "tumbler-16oz-upright",
-        "tumbler-16oz",
-        "upright",
-        5.25,
-        3.5,
-        2.4,
-        0.08,
-        0.12,
-        0.045,
-        text="16 oz. short plastic tumbler (upright)",
-    ),
-    _cup(
-        "tumbler-16oz-lying",
-        "tumbler-16oz",
-        "lying",
-        5.25,
-        3.5,
-        2.4,
-        0.08,
-        0.12,
-        0.045,
-        text="16 oz. short plastic tumbler (lying down)",
-    ),
-    _cup(
-        "tumbler-32oz-upright",
-        "tumbler-32oz",
-        "upright",
-        7.0,
-        4.2,
-        2.9,
-        0.08,
-        0.12,
-        0.085,
-        text="32 oz. plastic tumbler (upright)",
-    ),
-    _cup(
-        "tumbler-32oz-lying",
-        "tumbler-32oz",
-        "lying",
-        7.0,
-        4.2,
-        2.9,
-        0.08,
-        0.12,
-        0.085,
-        text="32 oz. plastic tumbler (lying down)",
-    ),
-    _can(
-        "tennis-can-upright",
-        "tennis-can",
-        "can",
-        "upright",
-        8.5,
-        2.9,
-        0.03,
-        0.21,
-        contents=0.172,
-        text="Tennis ball can (upright)",
-    ),
-    _can(
-        "tennis-can-lying",
-        "tennis-can",
-        "can",
-        "lying",
-        8.5,
-        2.9,
-        0.03,
-        0.21,
-        contents=0.172,
-        text="Tennis ball can (lying down)",
-    ),
-    _box(
-        "open-box-upright-side",
-        _OPEN_BOX["key"],
-        "open-box",
-        "upright",
-        _OPEN_BOX["size"],
-        _OPEN_BOX["mass"],
-        facing=0.0,
-        opening="side",
-        text="9x4x5 in. open cardboard box (upright, facing sideways)",
-    ),
-    _box(
-        "open-box-lying-up",
-        _OPEN_BOX["key"],
-        "open-box",
-        "lying",
-        _OPEN_BOX["size"],
-        _OPEN_BOX["mass"],
-        opening="up",
-        text="9x4x5 in. open box (lying down, facing up)",
-    ),
-    _box(
-        "open-box-lying-side",
-        _OPEN_BOX["key"],
-        "open-box",
-        "lying",
-        _OPEN_BOX["size"],
-        _OPEN_BOX["mass"],
-        facing=90.0,
-        opening="side",
-        text="9x4x5 in. open box (lying down, facing sideways)",
-    ),
-    _box(
-        "open-box-lying-down",
-        _OPEN_BOX["key"],
-        "open-box",
-        "lying",
-        _OPEN_BOX["size"],
-        _OPEN_BOX["mass"],
-        opening="down",
-        text="9x4x5 in. open box (lying down, facing down)",
-    ),
-    _box(
-        "closed-box-11x9x12",
-        "closed-box-11x9x12",
-        "box",
-        "upright",
-        (11.0, 9.0, 12.0),
-        0.30,
-        text="11x9x12 in. closed cardboard box",
-    ),
-    # --- extra facings for the Table 8 simulation (section 3.2) ---
-    _box(
-        "open-box-upright-side-180",
-        _OPEN_BOX["key"],
-        "open-box",
-        "upright",
-        _OPEN_BOX["size"],
-        _OPEN_BOX["mass"],
-        facing=180.0,
-        opening="side",
-        text="9x4x5 in. open box (upright, facing sideways, opposite direction)",
-    ),
-    _box(
-        "open-box-lying-side-180",
-        _OPEN_BOX["key"],
-        "open-box",
-        "lying",
-        _OPEN_BOX["size"],
-        _OPEN_BOX["mass"],
-        facing=270.0,
-        opening="side",
-        text="9x4x5 in. open box (lying down, facing sideways, opposite direction)",
-    ),
-    # --- test objects (Table 7) ---
-    _box(
-        "closed-box-2x2x2",
-        "closed-box-2x2x2",
-        "box",
-        "upright",
-        (2.0, 2.0, 2.0),
-        0.010,
-        wall=0.03,
-        text="2x2x2 in. closed cardboard box",
-    ),
-    _can(
-        "soda-bottle-upright",
-        "soda-bottle-16oz",
-        "bottle",
-        "upright",
-        8.25,
-        2.65,
-        0.012,
-        0.025,
-        text="16 oz. soda bottle (upright)",
-    ),
-    _can(
-        "soda-bottle-lying",
-        "soda-bottle-16oz",
-        "bottle",
-        "lying",
-        8.25,
-        2.65,
-        0.012,
-        0.025,
-        facing=180.0,
-        text="16 oz. soda bottle (lying down)",
-    ),
-    _cup(
-        "tumbler-20oz-upright",
-        "tumbler-20oz",
-        "upright",
-        6.25,
-        3.6,
-        2.5,
-        0.08,
-        0.12,
-        0.055,
-        text="20 oz. plastic tumbler (upright)",
-    ),
-    _cup(
-        "tumbler-20oz-lying",
-        "tumbler-20oz",
-        "lying",
-        6.25,
-        3.6,
-        2.5,
-        0.08,
-        0.12,
-        0.055,
-        text="20 oz. plastic tumbler (lying down)",
-    ),
-    _cup(
-        "tumbler-20oz-upside-down",
-        "tumbler-20oz",
-        "upside-down",
-        6.25,
-        3.6,
-        2.5,
-        0.08,
-        0.12,
-        0.055,
-        text="20 oz. plastic tumbler (upside down)",
-    ),
-    _box(
-        "magazine-box-upright-side",
-        _MAG_BOX["key"],
-        "open-box",
-        "upright",
-        _MAG_BOX["size"],
-        _MAG_BOX["mass"],
-        facing=0.0,
-        opening="side",
-        text="9x4x7 in. cardboard magazine box (upright, facing sideways)",
-    ),
-    _box(
-        "magazine-box-upright-up",
-        _MAG_BOX["key"],
-        "open-box",
-        "lying",
-        _MAG_BOX["size"],
-        _MAG_BOX["mass"],
-        opening="up",
-        text="9x4x7 in. magazine box (upright, facing up): standing on its closed back",
-    ),
-    _box(
-        "magazine-box-lying-side",
-        _MAG_BOX["key"],
-        "open-box",
-        "lying",
-        _MAG_BOX["size"],
-        _MAG_BOX["mass"],
-        facing=90.0,
-        opening="side",
-        text="9x4x7 in. magazine box (lying down, facing sideways)",
-    ),
-    _box(
-        "magazine-box-upside-down-side",
-        _MAG_BOX["key"],
-        "open-box",
-        "upside-down",
-        _MAG_BOX["size"],
-        _MAG_BOX["mass"],
-        facing=0.0,
-        opening="side",
-        text="9x4x7 in. magazine box (upside down, facing sideways)",
-    ),
-    _box(
-        "closed-box-10x10x10",
-        "closed-box-10x10x10",
-        "box",
-        "upright",
-        (10.0, 10.0, 10.0),
-        0.27,
-        text="10x10x10 in. closed cardboard box",
-    ),
-)
-
-# What each physical object is made of (the paper's words: Styrofoam cup, plastic
-# tumblers, cardboard boxes; a soda can is aluminium, soda bottles and 1990s tennis ball
-# cans PET; the 2 in box is paperboard, taken as paper).
-_MATERIAL_OF = {
-    "coffee-cup-8oz": "polystyrene foam",
-    "soda-can-12oz": "aluminium",
-    "tumbler-16oz": "polypropylene",
-    "tumbler-20oz": "polypropylene",
-    "tumbler-32oz": "polypropylene",
-    "tennis-can": "PET",
-    "soda-bottle-16oz": "PET",
-    "open-box-9x4x5": "cardboard",
-    "magazine-box-9x4x7": "cardboard",
-    "closed-box-10x10x10": "cardboard",
-    "closed-box-11x9x12": "cardboard",
-    "closed-box-2x2x2": "paper",
+#: The material table (sources in models/hero/README.md, "Materials").
+MATERIALS: dict[str, Material] = {
+    name: Material(name, **{k: float(v) for k, v in values.items()})
+    for name, values in _DATA["materials"].items()
 }
-_ALL: tuple[ObjectSpec, ...] = tuple(
-    replace(o, material=_MATERIAL_OF[o.geometry_key]) for o in _ALL_SHAPES
-)
+#: The material of a user object that names none, by shape.
+DEFAULT_MATERIAL: dict[str, str] = {s: d["material"] for s, d in _DATA["shapes"].items()}
+#: Default walls for user objects that give no mass or wall, by shape: (wall in inches,
+#: areal density in kg/m^2 of the wall). Reasons in models/objects/README.md.
+WALLS: dict[str, tuple[float, float]] = {
+    s: (float(d["wall"]), float(d["areal_density"])) for s, d in _DATA["shapes"].items()
+}
 
-#: Every catalog object by slug.
-CATALOG: dict[str, ObjectSpec] = {o.slug: o for o in _ALL}
-
+#: Every catalog object by slug, in the catalog file's order.
+CATALOG: dict[str, ObjectSpec] = {
+    e["slug"]: _placed(e, _DATA["objects"]) for e in _DATA["placements"]
+}
 #: Table 7's 14 training objects, in Table 7 order.
-TRAINING: tuple[str, ...] = (
-    "coffee-cup-8oz",
-    "soda-can-upright",
-    "soda-can-lying",
-    "tumbler-16oz-upright",
-    "tumbler-16oz-lying",
-    "tumbler-32oz-upright",
-    "tumbler-32oz-lying",
-    "tennis-can-upright",
-    "tennis-can-lying",
-    "open-box-upright-side",
-    "open-box-lying-up",
-    "open-box-lying-side",
-    "open-box-lying-down",
-    "closed-box-11x9x12",
-)
+TRAINING: tuple[str, ...] = tuple(_DATA["sets"]["training"])
 #: The open box facing two more directions, for the Table 8 simulation (section 3.2).
-TABLE8_EXTRA: tuple[str, ...] = ("open-box-upright-side-180", "open-box-lying-side-180")
+TABLE8_EXTRA: tuple[str, ...] = tuple(_DATA["sets"]["table8_extra"])
 #: Table 7's 11 test objects, in Table 7 order.
-TEST: tuple[str, ...] = (
-    "closed-box-2x2x2",
-    "soda-bottle-upright",
-    "soda-bottle-lying",
-    "tumbler-20oz-upright",
-    "tumbler-20oz-lying",
-    "tumbler-20oz-upside-down",
-    "magazine-box-upright-side",
-    "magazine-box-upright-up",
-    "magazine-box-lying-side",
-    "magazine-box-upside-down-side",
-    "closed-box-10x10x10",
-)
+TEST: tuple[str, ...] = tuple(_DATA["sets"]["test"])
 #: The geometry keys of the catalog, each a folder of committed assets.
-GEOMETRY_KEYS: tuple[str, ...] = tuple(dict.fromkeys(o.geometry_key for o in _ALL))
+GEOMETRY_KEYS: tuple[str, ...] = tuple(dict.fromkeys(o.geometry_key for o in CATALOG.values()))
 
 
 def get_object(slug: str, user_objects: Iterable[ObjectSpec] = ()) -> ObjectSpec:
@@ -779,7 +384,7 @@ def object_from_table(table: Mapping[str, Any], source: str, key: str) -> Object
             height=num("height"),
             bottom=num("bottom", 0.002, 2.0, wall),
         )
-        opening = {"upright": "up", "upside-down": "down", "lying": "side"}[placement]
+        opening = _CUP_OPENING[placement]
         smallest = min(fields["top_diameter"], fields["bottom_diameter"], fields["height"])
     elif shape in ("can", "bottle"):
         fields = dict(diameter=num("diameter"), height=num("height"))

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import dataclasses
+import json
 import math
+from pathlib import Path
 
 import pytest
 
@@ -10,11 +13,15 @@ from cslearn.errors import UnknownNameError
 from hero_sim.errors import ScenarioError
 from hero_sim.world.catalog import (
     CATALOG,
+    DEFAULT_MATERIAL,
+    GEOMETRY_KEYS,
+    MATERIALS,
     PLACEMENTS,
     SHAPES,
     TABLE8_EXTRA,
     TEST,
     TRAINING,
+    WALLS,
     ObjectSpec,
     get_object,
     object_from_table,
@@ -273,3 +280,32 @@ def test_object_from_table_errors_name_key_and_choices(table, key, words):
     assert "my.toml" in message
     for word in words:
         assert word in message
+
+
+def _described(value):
+    """Every field as its repr, so 0 and 0.0 or a list and a tuple differ."""
+    if dataclasses.is_dataclass(value):
+        return {f.name: repr(getattr(value, f.name)) for f in dataclasses.fields(value)}
+    return repr(value)
+
+
+def test_the_catalog_file_gives_the_snapshot_field_for_field():
+    """tests/data/catalog_snapshot.json holds every object, material and default as the
+    catalog held them when they were written as code; the data file must give them exactly
+    (types included), in the same order. A deliberate change to the catalog's data updates
+    the snapshot in the same commit."""
+    snapshot = json.loads(
+        (Path(__file__).parents[2] / "data" / "catalog_snapshot.json").read_text()
+    )
+    assert list(CATALOG) == list(snapshot["objects"])
+    assert {s: _described(o) for s, o in CATALOG.items()} == snapshot["objects"]
+    assert {k: repr(m) for k, m in MATERIALS.items()} == snapshot["materials"]
+    assert list(MATERIALS) == list(snapshot["materials"])
+    assert snapshot["default_material"] == DEFAULT_MATERIAL
+    assert {k: repr(v) for k, v in WALLS.items()} == snapshot["walls"]
+    assert [list(TRAINING), list(TEST), list(TABLE8_EXTRA), list(GEOMETRY_KEYS)] == [
+        snapshot["training"],
+        snapshot["test"],
+        snapshot["table8_extra"],
+        snapshot["geometry_keys"],
+    ]
