@@ -1,4 +1,4 @@
-"""Issue 13's catalogue of bad inputs (tools/check_bad_inputs.py): every scenario file,
+"""The catalogue of bad inputs (tests/bad_inputs/): every scenario file,
 library, flag, output path, resumed sweep and concurrent run in it is one clean error
 before any work; the controls still run. Plus atomic writes and the output lock across
 processes."""
@@ -6,13 +6,11 @@ processes."""
 from __future__ import annotations
 
 import errno
-import importlib.util
 import json
 import os
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import pytest
 
@@ -22,15 +20,9 @@ from cslearn.library import Example, Library
 from hero_sim.cli import main
 from hero_sim.errors import OutputError
 from hero_sim.results import write_atomic
+from tests import bad_inputs
 
-_TOOL = Path(__file__).resolve().parents[3] / "tools" / "check_bad_inputs.py"
-if "check_bad_inputs" not in sys.modules:
-    _spec = importlib.util.spec_from_file_location("check_bad_inputs", _TOOL)
-    sys.modules["check_bad_inputs"] = importlib.util.module_from_spec(_spec)
-    _spec.loader.exec_module(sys.modules["check_bad_inputs"])
-tool = sys.modules["check_bad_inputs"]
-
-CASES = tool.all_cases()
+CASES = bad_inputs.all_cases()
 
 
 def test_the_catalogue_covers_every_category_of_the_issue():
@@ -48,13 +40,13 @@ def test_the_catalogue_covers_every_category_of_the_issue():
 
 @pytest.mark.parametrize("case", CASES, ids=[f"{c.category}:{c.name}" for c in CASES])
 def test_bad_input_is_one_clean_error_before_any_work(case):
-    outcome = tool.run_case(case)
+    outcome = bad_inputs.run_case(case)
     expected = "clean" if case.expect == "error" else "ok"
     assert outcome.status == expected, f"{outcome.status}: {outcome.message}"
 
 
 def test_tool_prints_the_counts(capsys):
-    assert tool.main(["--only", "flag"]) == 0
+    assert bad_inputs.main(["--only", "flag"]) == 0
     out = capsys.readouterr().out
     assert "0 tracebacks, 0 silent accepts" in out
 

@@ -1,4 +1,4 @@
-"""Property-based fuzzing of scenario files and example libraries (issue 13).
+"""Property-based fuzzing of scenario files and example libraries.
 
 Hypothesis draws malformed inputs from the schema of the keys -- wrong types, non-finite
 numbers, values outside a key's bounds, unknown keys, truncated files -- and runs each
@@ -23,13 +23,16 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from hero_sim.cli import main
+from tests.bad_inputs.case import (
+    Reached,
+    bundled,
+    bundled_labels,
+    dump_toml,
+    mutate,
+    robot_library_doc,
+)
+from tests.bad_inputs.runner import work_replaced
 
-_TOOL = Path(__file__).resolve().parents[3] / "tools" / "check_bad_inputs.py"
-_spec = importlib.util.spec_from_file_location("check_bad_inputs", _TOOL)
-tool = sys.modules.get("check_bad_inputs") or importlib.util.module_from_spec(_spec)
-if "check_bad_inputs" not in sys.modules:
-    sys.modules["check_bad_inputs"] = tool  # dataclasses look their module up there
-    _spec.loader.exec_module(tool)
 
 FUZZ = settings(
     max_examples=250,
@@ -41,9 +44,11 @@ FUZZ = settings(
 
 WORDS = st.text(alphabet=string.ascii_letters + string.digits + " -_.", max_size=8)
 NON_FINITE = st.sampled_from([math.nan, math.inf, -math.inf])
+FINITE = sys.float_info.max  # a bound meaning "any finite number": only inf and nan are above
 
 # (scenario, key path, type, low, high[, choices]): the schema of the keys under test.
 INT, NUM, BOOL, CHOICE, NUMS, INTS, TEXT = "int", "num", "bool", "choice", "nums", "ints", "text"
+YAW = "yaw"  # a number, a list of numbers, or "random" (placement_yaw)
 SCHEMA = [
     ("simple_example", ("seed",), INT, 0, 2**63 - 1),
     ("simple_example", ("window",), INT, 1, 60),
@@ -63,7 +68,7 @@ SCHEMA = [
     ("simple_example", ("objects", "tennis-can", "values", "Depth"), NUM, -1e12, 1e12),
     ("simple_example", ("objects", "beer-cup", "values", "Front-Hole?"), BOOL, 0, 0),
     ("simple_example", ("objects", "coffee-cup", "class"), TEXT, 0, 0),
-    ("simple_example", ("params", "cs-ibl", "d"), NUM, 0, 1e300),
+    ("simple_example", ("params", "cs-ibl", "d"), NUM, 0, FINITE),
     ("simple_example", ("params", "cs-ibl", "c"), NUM, 0, math.inf),
     ("simple_example", ("params", "cs-id3", "c"), NUM, 0, math.inf),
     ("simple_example", ("params", "cs-id3", "tie_tolerance"), NUM, 0, 1),
@@ -76,7 +81,7 @@ SCHEMA = [
     ("synthetic", ("irrelevant",), INTS, 0, 64),
     ("synthetic", ("cost_conditions",), INTS, 1, 4),
     ("quickstart", ("orders",), INT, 1, 10_000),
-    ("quickstart", ("placement_yaw",), NUM, -360, 360),
+    ("quickstart", ("placement_yaw",), YAW, -360, 360),
     ("quickstart", ("start_distances",), NUMS, 0, 240),
     ("quickstart", ("start_orientations",), NUMS, -360, 360),
     ("quickstart", ("noise",), BOOL, 0, 0),
@@ -96,6 +101,9 @@ def wrong_type(kind: str):
         return st.one_of(WORDS, st.booleans(), st.floats(allow_nan=True), lists, tables)
     if kind == NUM:
         return st.one_of(WORDS.filter(lambda w: w.strip() != ""), st.booleans(), lists, tables)
+    if kind == YAW:
+        words = WORDS.filter(lambda w: w.strip() != "" and w != "random")
+        return st.one_of(words, st.booleans(), st.just([]), tables)
     if kind == BOOL:
         return st.one_of(WORDS, st.integers(-3, 3), st.floats(allow_nan=False), lists)
     if kind in (NUMS, INTS):
@@ -108,11 +116,15 @@ def out_of_range(kind: str, low, high, choices=None):
     if kind == INT:
         below = st.integers(-(2**62), low - 1)
         return below if high >= 2**62 else st.one_of(below, st.integers(high + 1, 2**62))
+    if kind == YAW:
+        return out_of_range(NUM, low, high)
     if kind == NUM:
         below = st.floats(max_value=low, exclude_max=True, allow_nan=False, allow_infinity=False)
         above = st.floats(min_value=high, exclude_min=True, allow_nan=False, allow_infinity=False)
         if math.isinf(high):  # inf is a meaningful value (c = inf: measure everything)
             return st.one_of(st.sampled_from([math.nan, -math.inf]), below)
+        if high == FINITE:
+            return st.one_of(NON_FINITE, below)
         return st.one_of(NON_FINITE, below, above)
     if kind == CHOICE:
         return WORDS.filter(lambda w: w not in choices)
@@ -143,26 +155,28 @@ def bad_scenario(draw):
     entry = draw(st.sampled_from(SCHEMA))
     base, path, kind, low, high = entry[:5]
     choices = entry[5] if len(entry) > 5 else None
-    data = tool.bundled(base)
+    data = bundled(base)
     how = draw(st.sampled_from(["type", "range", "unknown"]))
     if how == "unknown" or (how == "range" and kind in (BOOL, TEXT)):
         name = "zz" + draw(st.text(alphabet=string.ascii_lowercase, min_size=1, max_size=6))
         table = path[:-1] if len(path) > 1 and path[0] != "params" else ()
         if path[0] == "params":
             table = path[:-1]
-        return tool.mutate(data, (*table, name), draw(st.integers(0, 3))), name
+        if path[0] == "costs":
+            table = ()  # a new name under [costs] is one more (irrelevant) feature: valid
+        return mutate(data, (*table, name), draw(st.integers(0, 3))), name
     if kind == CHOICE and path == ("learners",):
         value = draw(st.lists(WORDS.filter(lambda w: w not in choices), min_size=1, max_size=2))
     elif how == "type":
         value = draw(wrong_type(kind))
     else:
         value = draw(out_of_range(kind, low, high, choices))
-    return tool.mutate(data, path, value), path[-1]
+    return mutate(data, path, value), path[-1]
 
 
 @pytest.fixture
 def no_work():
-    with tool.work_replaced():
+    with work_replaced():
         yield
 
 
@@ -172,7 +186,7 @@ def run_cli(argv, capsys) -> tuple[object, str]:
         code = main(argv)
     except SystemExit as exc:
         code = exc.code
-    except tool.Reached:
+    except Reached:
         code = "accepted: reached the work"
     return code, capsys.readouterr().err
 
@@ -191,7 +205,7 @@ def test_malformed_scenarios_are_one_clean_error_naming_the_key(case, capsys, no
     data, word = case
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "fuzz.toml"
-        path.write_text(tool.dump_toml(data))
+        path.write_text(dump_toml(data))
         code, err = run_cli(
             ["run", str(path), "--no-rrd", "--json", str(Path(tmp) / "o.json")], capsys
         )
@@ -205,7 +219,7 @@ def test_malformed_scenarios_are_one_clean_error_naming_the_key(case, capsys, no
     keep=st.integers(0, 20),
 )
 def test_truncated_scenario_files_name_the_file(base, where, keep, capsys, no_work):
-    text = tool.dump_toml(tool.bundled(base))
+    text = dump_toml(bundled(base))
     quotes = [i for i, ch in enumerate(text) if ch == '"' and text[i - 2 : i] == "= "]
     start = quotes[int(where * len(quotes))]
     end = text.index('"', start + 1)
@@ -217,7 +231,7 @@ def test_truncated_scenario_files_name_the_file(base, where, keep, capsys, no_wo
     assert_clean(code, err, "cut.toml")
 
 
-LIBRARY = tool._robot_library_doc()
+LIBRARY = robot_library_doc()
 NUMERIC = [n for n, v in LIBRARY["examples"][0]["values"].items() if isinstance(v, float)]
 
 
@@ -235,7 +249,7 @@ def bad_library(draw) -> str:
         )
         return json.dumps(doc)  # NaN and Infinity as JSON's extension literals
     if how == "label":
-        vocabulary = set(tool.bundled_labels())
+        vocabulary = set(bundled_labels())
         example["label"] = draw(
             st.one_of(st.none(), st.integers(), WORDS.filter(lambda w: w not in vocabulary))
         )
