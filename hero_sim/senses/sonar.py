@@ -342,17 +342,8 @@ def ping_many(
         axes = np.broadcast_to(axes, (k, 3))
     frames = beam_frames(axes, sides)
     n = len(cache.frac)
-    if noise:
-        half = np.maximum(0.5, beam.half_angle_deg + beam.edge_jitter_deg * rng.standard_normal(k))
-        t = np.radians(half)[:, None] * cache.frac  # (k, n)
-        st = np.sin(t)
-        local = np.empty((k, n, 3))
-        np.multiply(st, cache.cphi, out=local[:, :, 0])
-        np.multiply(st, cache.sphi, out=local[:, :, 1])
-        np.cos(t, out=local[:, :, 2])
-    else:
-        local = np.broadcast_to(cache.nominal, (k, n, 3))
-    dirs = _rotate(local, frames)  # each ping's local @ frame.T
+    local = _cones(cache, beam, k, rng if noise else None)
+    dirs = rotate_patterns(local, frames)  # each ping's local @ frame.T
     hits = raycast.cast_rays(
         model,
         data,
@@ -390,7 +381,23 @@ def ping_many(
     return out
 
 
-def _rotate(local: np.ndarray, frames: np.ndarray) -> np.ndarray:
+def _cones(cache: _Cache, beam: BeamModel, k: int, rng: np.random.Generator | None):
+    """The ray patterns of ``k`` pings in their beam frames, (k, n, 3): each with its own
+    beam-edge jitter drawn from ``rng``, or all nominal without one."""
+    n = len(cache.frac)
+    if rng is None:
+        return np.broadcast_to(cache.nominal, (k, n, 3))
+    half = np.maximum(0.5, beam.half_angle_deg + beam.edge_jitter_deg * rng.standard_normal(k))
+    t = np.radians(half)[:, None] * cache.frac  # (k, n)
+    st = np.sin(t)
+    local = np.empty((k, n, 3))
+    np.multiply(st, cache.cphi, out=local[:, :, 0])
+    np.multiply(st, cache.sphi, out=local[:, :, 1])
+    np.cos(t, out=local[:, :, 2])
+    return local
+
+
+def rotate_patterns(local: np.ndarray, frames: np.ndarray) -> np.ndarray:
     """``einsum("knj,kij->kni", local, frames)``, the same sums in the same order
     (``(j0 + j2) + j1``, as numpy's einsum adds three terms; bit for bit, tested) at half
     its cost."""

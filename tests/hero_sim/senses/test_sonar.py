@@ -184,4 +184,4 @@ def test_rotating_a_line_of_cones_is_einsum_bit_for_bit():
         frames = rng.normal(size=(k, 3, 3))
         for local in (rng.normal(size=(k, 81, 3)), np.broadcast_to(sonar.BEAM.cone(), (k, 81, 3))):
             want = np.einsum("knj,kij->kni", local, frames)
-            assert np.array_equal(sonar._rotate(local, frames), want)
+            assert np.array_equal(sonar.rotate_patterns(local, frames), want)

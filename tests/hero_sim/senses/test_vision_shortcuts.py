@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy import ndimage
 
-from hero_sim.senses import vision
+from hero_sim.senses import camera, silhouette, vision
 from hero_sim.world.catalog import get_object
 from hero_sim.world.scene import World
 
@@ -22,7 +22,7 @@ masks = arrays(bool, st.tuples(st.integers(1, 24), st.integers(1, 24)))
 @settings(max_examples=200, deadline=None)
 @given(masks)
 def test_fill_holes_is_scipys(mask):
-    assert np.array_equal(vision._fill_holes(mask), ndimage.binary_fill_holes(mask))
+    assert np.array_equal(silhouette.fill_holes(mask), ndimage.binary_fill_holes(mask))
 
 
 @settings(max_examples=200, deadline=None)
@@ -31,18 +31,18 @@ def test_square_and_cross_are_scipys_erosion_and_dilation(mask):
     square = np.ones((3, 3), bool)
     cross = ndimage.generate_binary_structure(2, 1)
     assert np.array_equal(
-        vision._square(mask, np.logical_and), ndimage.binary_erosion(mask, square)
+        silhouette.square_filter(mask, np.logical_and), ndimage.binary_erosion(mask, square)
     )
     assert np.array_equal(
-        vision._square(mask, np.logical_or), ndimage.binary_dilation(mask, square)
+        silhouette.square_filter(mask, np.logical_or), ndimage.binary_dilation(mask, square)
     )
-    assert np.array_equal(vision._erode_cross(mask), ndimage.binary_erosion(mask, cross))
+    assert np.array_equal(silhouette.erode_cross(mask), ndimage.binary_erosion(mask, cross))
 
 
 @settings(max_examples=50, deadline=None)
 @given(arrays(np.uint8, st.tuples(st.integers(1, 9), st.integers(1, 9))), st.integers(1, 5))
 def test_blocks_are_kron(a, s):
-    assert np.array_equal(vision._blocks(a, s), np.kron(a, np.ones((s, s), a.dtype)))
+    assert np.array_equal(silhouette.blocks(a, s), np.kron(a, np.ones((s, s), a.dtype)))
 
 
 @pytest.fixture(scope="module")
@@ -52,19 +52,19 @@ def world():
 
 def _full_room(world, pitch):
     """The room image's ranges with every ray cast against everything the camera sees."""
-    _, _, rays = vision._view((0.0, 0.0), vision.ROOM_HALF, pitch)
-    return vision._ranges(world.model, world.data, rays, vision.CAMERA_GROUPS)[0]
+    _, _, rays = camera.camera_view((0.0, 0.0), camera.ROOM_HALF, pitch)
+    return camera.ray_ranges(world.model, world.data, rays, camera.CAMERA_GROUPS)[0]
 
 
 @pytest.mark.physics
-@pytest.mark.parametrize("pitch", [vision.ROOM_PIXEL, vision.ROOM_PIXEL_SMALL])
+@pytest.mark.parametrize("pitch", [camera.ROOM_PIXEL, camera.ROOM_PIXEL_SMALL])
 def test_room_image_casting_only_near_rays_is_the_full_cast(world, pitch):
     """Random placements of the object and the robot (yaws nobody tuned for): the rays
     spared by the bounding-sphere test see exactly the empty room's range."""
     rng = np.random.default_rng(2026)
     m, d = world.model, world.data
-    key, grid, rays = vision._view((0.0, 0.0), vision.ROOM_HALF, pitch)
-    scenery, _ = vision._scenery(m, d, rays, key)
+    key, grid, rays = camera.camera_view((0.0, 0.0), camera.ROOM_HALF, pitch)
+    scenery, _ = camera.scenery_ranges(m, d, rays, key)
     spared = 0
     for _ in range(6):
         x, y = rng.uniform(-0.6, 0.6, 2)
@@ -72,10 +72,10 @@ def test_room_image_casting_only_near_rays_is_the_full_cast(world, pitch):
         bx, by = rng.uniform(-1.5, 1.5, 2)
         world.robot.set_base_pose(float(bx), float(by), float(rng.uniform(-np.pi, np.pi)))
         mujoco.mj_kinematics(m, d)
-        near = vision._near(vision._movers(m), d, rays, grid, pitch)
+        near = camera.rays_near_movers(camera.movers_of(m), d, rays, grid, pitch)
         assert near is not None and 0 < len(near) < len(rays.vec)
         spared += len(rays.vec) - len(near)
-        fast = vision._camera_ranges(m, d, rays, scenery, grid, pitch)
+        fast = camera.camera_ranges(m, d, rays, scenery, grid, pitch)
         assert np.array_equal(fast, _full_room(world, pitch))
     assert spared > 0
     world.place_object()
@@ -88,15 +88,15 @@ def test_window_background_is_a_fresh_scenery_cast(world):
     m, d = world.model, world.data
     world.place_object(0.05, -0.03, 37.0)
     mujoco.mj_kinematics(m, d)
-    origin = np.array([0.05, -0.03, vision.CEILING_Z])
-    _, _, _, floor = vision._grid((0.05, -0.03), 0.2, vision.MID_PIXEL)
-    rays = vision._rays(origin, floor)
-    dist, geomid = vision._ranges(m, d, rays, vision.CAMERA_GROUPS)
-    mover = np.flatnonzero(~vision._movers(m).scenery[geomid])
+    origin = np.array([0.05, -0.03, camera.CEILING_Z])
+    _, _, _, floor = camera.floor_grid((0.05, -0.03), 0.2, camera.MID_PIXEL)
+    rays = camera.camera_rays(origin, floor)
+    dist, geomid = camera.ray_ranges(m, d, rays, camera.CAMERA_GROUPS)
+    mover = np.flatnonzero(~camera.movers_of(m).scenery[geomid])
     assert len(mover) > 0
     scenery = dist.copy()
-    scenery[mover] = vision._ranges(m, d, rays, vision.SCENERY_GROUPS, mover)[0]
-    assert np.array_equal(scenery, vision._ranges(m, d, rays, vision.SCENERY_GROUPS)[0])
+    scenery[mover] = camera.ray_ranges(m, d, rays, camera.SCENERY_GROUPS, mover)[0]
+    assert np.array_equal(scenery, camera.ray_ranges(m, d, rays, camera.SCENERY_GROUPS)[0])
     world.place_object()
 
 
