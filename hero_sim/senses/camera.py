@@ -77,8 +77,8 @@ class Image:
     x0: float
     y0: float
     pitch: float
-    hit_xy: np.ndarray = field(repr=False, default=None)
-    valid: np.ndarray = field(repr=False, default=None)
+    hit_xy: np.ndarray = field(repr=False)
+    valid: np.ndarray = field(repr=False)
 
     def pixel_xy(self, mask: np.ndarray) -> np.ndarray:
         """World (x, y) of the floor points of the pixels selected by ``mask``; (n, 2)."""
@@ -380,4 +380,4 @@ def robot_pose(model, data) -> tuple[float, float, float] | None:
         if jid < 0:
             return None
         pose.append(float(data.qpos[model.jnt_qposadr[jid]]))
-    return tuple(pose)
+    return pose[0], pose[1], pose[2]

@@ -13,7 +13,7 @@ from hero_sim.senses.table4 import HOLE_DEPTH_IN, SCAN_STEP_IN
 from hero_sim.units import in_to_m
 
 
-def merged_runs(on: Sequence[bool], max_gap: int) -> list[tuple[int, int]]:
+def merged_runs(on: Sequence[bool] | np.ndarray, max_gap: int) -> list[tuple[int, int]]:
     """(first, last) index of each run of ``on``, runs closer than ``max_gap`` merged."""
     runs: list[list[int]] = []
     for i, v in enumerate(on):

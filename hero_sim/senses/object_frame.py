@@ -93,6 +93,7 @@ def frame_of(sil: Silhouette) -> dict:
     size = float(h.max())
     tol = 2 * FINE_PIXEL
     widths = h[:180] + h[180:]
+    syms: tuple[int, ...]
     if widths.max() - widths.min() <= ROUND_TOL * widths.max() + tol:
         axis, syms, rnd = 0.0, QUARTER_TURNS, True
         extent = (float(widths.mean()),) * 2
@@ -128,13 +129,13 @@ def frame_of(sil: Silhouette) -> dict:
         chosen = min(tied, key=nearest_world_x)
         axis = chosen % 360.0
         front = shares[cands.index(chosen)]
-        syms = [0]
+        found = [0]
         for g in QUARTER_TURNS[1:]:
             if not any(abs(((c - axis - g) + 180.0) % 360.0 - 180.0) < 1e-6 for c in tied):
                 continue
             if np.abs(np.roll(h, -g) - h).max() <= SYM_TOL * size + tol:
-                syms.append(g)
-        syms = tuple(syms)
+                found.append(g)
+        syms = tuple(found)
         turned = round((chosen - cands[0]) % 180.0) % 180 != 0  # a square's side normal
         extent = (float(np.ptp(pu)), float(np.ptp(pv)))
         if turned:

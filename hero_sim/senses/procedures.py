@@ -134,7 +134,7 @@ class ProcedureResult:
     Attributes:
         procedure: the Table 4 procedure.
         distance_in, theta_deg: the sensing position.
-        values: feature name (with position) -> value.
+        values: feature name (with position) -> value (None: it cannot be measured here).
         seconds: the cost of the procedure (its Table 4 duration).
         pings: every ping in order (for sonar maps and recording).
         commanded: (n, 3) commanded sonar origins (m), the robot's belief, per ping.
@@ -143,7 +143,7 @@ class ProcedureResult:
     procedure: Procedure
     distance_in: float
     theta_deg: float
-    values: dict[str, Value]
+    values: dict[str, Value | None]
     seconds: float
     pings: list[Ping] = field(default_factory=list, repr=False)
     commanded: np.ndarray | None = field(default=None, repr=False)
@@ -272,7 +272,7 @@ class Tour:
         poses: the sonar poses of every procedure (:class:`PoseStats`).
     """
 
-    values: dict[str, Value]
+    values: dict[str, Value | None]
     results: list[ProcedureResult]
     sensing_seconds: float
     moving_seconds: float

@@ -278,8 +278,9 @@ def ping(
     cache = _cache(beam)
     origin = np.asarray(origin, dtype=float)
     frame = beam_frame(direction, side)
-    if noise:
-        half = max(0.5, beam.half_angle_deg + beam.edge_jitter_deg * float(rng.standard_normal()))
+    draw = rng if noise else None  # the generator of the noise draws, if any
+    if draw is not None:
+        half = max(0.5, beam.half_angle_deg + beam.edge_jitter_deg * float(draw.standard_normal()))
         local = cache.cone(half)
     else:
         local = cache.nominal
@@ -295,13 +296,13 @@ def ping(
     echo = (dist >= beam.min_range_in * INCH) & (np.abs(hits.cos) >= cache.cos_cut)
     rng_m: float | None = None
     geom = -1
-    if echo.any() and not (noise and rng.random() < beam.dropout):
+    if echo.any() and not (draw is not None and draw.random() < beam.dropout):
         k = int(np.argmin(np.where(echo, dist, np.inf)))
         rng_m = float(dist[k])
         geom = int(hits.geom[k])
-        if noise:
+        if draw is not None:
             sigma = beam.range_noise_frac * rng_m + beam.range_noise_in * INCH
-            rng_m = max(0.0, rng_m + sigma * float(rng.standard_normal()))
+            rng_m = max(0.0, rng_m + sigma * float(draw.standard_normal()))
     return Ping(origin, frame[:, 2].copy(), rng_m, dirs, dist, echo, geom)
 
 
@@ -342,7 +343,8 @@ def ping_many(
         axes = np.broadcast_to(axes, (k, 3))
     frames = beam_frames(axes, sides)
     n = len(cache.frac)
-    local = _cones(cache, beam, k, rng if noise else None)
+    draw = rng if noise else None  # the generator of the noise draws, if any
+    local = _cones(cache, beam, k, draw)
     dirs = rotate_patterns(local, frames)  # each ping's local @ frame.T
     hits = raycast.cast_rays(
         model,
@@ -372,11 +374,11 @@ def ping_many(
     ):
         rng_m: float | None = None
         geom = -1
-        if h and not (noise and rng.random() < dropout):
+        if h and not (draw is not None and draw.random() < dropout):
             rng_m, geom = r, g
-            if noise:
+            if draw is not None:
                 sigma = frac * rng_m + const
-                rng_m = max(0.0, rng_m + sigma * float(rng.standard_normal()))
+                rng_m = max(0.0, rng_m + sigma * float(draw.standard_normal()))
         out.append(_ping(origin, axis, rng_m, rays, d, e, geom))
     return out
 

@@ -30,7 +30,7 @@ def sweep(
     s: ArmSonar,
     make_dir: Callable[[float], np.ndarray],
     origin,
-    sides: Sequence[Sequence[float]],
+    sides: Sequence[Sequence[float] | np.ndarray],
     is_object: Callable[[Ping, float], bool],
     step: float,
     heading=None,

@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import functools
 import json
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -32,33 +31,27 @@ import numpy as np
 from hero_sim.assets import OBJECTS_DIR
 from hero_sim.units import INCH
 from hero_sim.world.catalog import CATALOG, GEOMETRY_KEYS, ObjectSpec
+from hero_sim.world.shapes import (
+    BUILDERS,
+    CollisionPiece,
+    axisymmetric,
+    dims,
+    plain_can,
+    soda_can,
+    stable_float,
+)
 
-#: Segments around revolved shapes; 48 keeps a 4 in rim within 0.2 mm of a true circle.
-SECTIONS = 48
-#: Boxes in a cup's wall ring (MuJoCo's mug uses a ring of boxes too).
-RING_BOXES = 16
+__all__ = [
+    "CollisionPiece",
+    "Geometry",
+    "generate",
+    "generate_catalog",
+    "load_geometry",
+    "read_geometry",
+]
+
+#: Version of the object.json format.
 FORMAT_VERSION = 1
-#: Metres between the floor and the bottom of an upright cup's wall boards.
-BOARD_LIFT = 0.0005
-#: Metres by which the hub vertex of a revolved cap sits off the axis (see _revolve).
-AXIS_HUB_OFFSET = (2.3e-4, 1.7e-4)
-#: Inches by which a hull piece next to a body cylinder stays inside the body's radius.
-HULL_INSET = 0.02
-
-
-@dataclass(frozen=True)
-class CollisionPiece:
-    """One convex collision piece in the object's own frame (metres).
-
-    ``kind`` is ``"box"`` (``size`` = half extents), ``"cylinder"`` (``size`` = radius,
-    half length; axis = local z) or ``"mesh"`` (``vertices``, collided as their hull).
-    """
-
-    kind: str
-    size: tuple[float, ...] = ()
-    pos: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    quat: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)
-    vertices: tuple[tuple[float, float, float], ...] = ()
 
 
 @dataclass
@@ -147,301 +140,19 @@ def _combine(parts):
     return mass, com, _full(tensor)
 
 
-# ----------------------------------------------------------------------- shapes
-
-
-def _revolve(profile_in: list[tuple[float, float]], sections: int = SECTIONS):
-    """A closed surface of revolution about z from an (r, z) profile in inches."""
-    import trimesh
-
-    prof = np.asarray(profile_in, dtype=float) * INCH
-    mesh = trimesh.creation.revolve(prof, sections=sections)
-    verts = np.array(mesh.vertices, float)
-    # The caps are fans around a vertex on the axis, and a ray exactly through a shared
-    # vertex misses every triangle of the fan (MuJoCo's barycentric test rounds both ways).
-    # Rays down an object's centre line are common, so move the hub off the axis a little.
-    on_axis = np.hypot(verts[:, 0], verts[:, 1]) < 1e-9
-    verts[on_axis, :2] += AXIS_HUB_OFFSET
-    return verts, np.asarray(mesh.faces, np.int64)
-
-
-def _axisymmetric(shape: str) -> bool:
-    return shape in ("cup", "can", "bottle")
-
-
-def _ring(profile_in, sections: int) -> tuple[tuple[float, float, float], ...]:
-    """Points of (r, z) profile rings (inches) around z, for a convex hull piece."""
-    pts = []
-    for r, z in profile_in:
-        for k in range(sections):
-            phi = 2 * math.pi * k / sections
-            pts.append((r * INCH * math.cos(phi), r * INCH * math.sin(phi), z * INCH))
-    return tuple(tuple(round(v, 7) for v in p) for p in pts)
-
-
-def _cylinder(radius_in: float, z0_in: float, z1_in: float) -> CollisionPiece:
-    half = (z1_in - z0_in) / 2 * INCH
-    return CollisionPiece(
-        "cylinder", (radius_in * INCH, half), (0.0, 0.0, (z0_in + z1_in) / 2 * INCH)
-    )
-
-
-def cup_profile(spec: ObjectSpec) -> list[tuple[float, float]]:
-    """The (r, z) profile in inches of a cup's wall solid, outside then inside."""
-    r1, r2, h = spec.bottom_diameter / 2, spec.top_diameter / 2, spec.height
-    t, b = spec.wall, spec.bottom
-    slant = math.atan2(r2 - r1, h)
-    t_h = t / math.cos(slant)  # horizontal thickness of a wall t thick normal to itself
-    inner_at = lambda z: r1 + (r2 - r1) * z / h - t_h  # noqa: E731
-    return [(0.0, 0.0), (r1, 0.0), (r2, h), (r2 - t_h, h), (inner_at(b), b), (0.0, b)]
-
-
-def _cup(spec: ObjectSpec):
-    from trimesh import transformations as tf
-
-    verts, faces = _revolve(cup_profile(spec))
-    r1, r2, h = (v * INCH for v in (spec.bottom_diameter / 2, spec.top_diameter / 2, spec.height))
-    t, b = spec.wall * INCH, spec.bottom * INCH
-    alpha = math.atan2(r2 - r1, h)
-    # Ring of boxes along the wall, each a board t thick tilted by the taper angle. The
-    # inner top edge is on the rim plane z = h; the outer bottom edge stops BOARD_LIFT
-    # above the floor, so an upright cup stands on its base disc (a few contacts, not 32
-    # board corners) while an upside-down one stands on its rim.
-    n_hat_z = -math.sin(alpha)
-    z_bot = -n_hat_z * t / 2 + BOARD_LIFT
-    z_top = h + n_hat_z * t / 2
-    length = (z_top - z_bot) / math.cos(alpha)
-    r_mid = lambda z: r1 + (r2 - r1) * z / h - t / (2 * math.cos(alpha))  # noqa: E731
-    half_width = r_mid(z_top) * math.tan(math.pi / RING_BOXES)  # boxes meet at the rim
-    zc = (z_bot + z_top) / 2
-    rc = r_mid(zc)
-    pieces = []
-    for k in range(RING_BOXES):
-        phi = 2 * math.pi * k / RING_BOXES
-        # local x: radial (wall normal before tilt), y: tangential, z: along the wall
-        q = tf.quaternion_multiply(
-            tf.quaternion_about_axis(phi, (0, 0, 1)), tf.quaternion_about_axis(alpha, (0, 1, 0))
-        )  # w, x, y, z
-        pos = (rc * math.cos(phi), rc * math.sin(phi), zc)
-        pieces.append(
-            CollisionPiece(
-                "box",
-                (t / 2, half_width, length / 2),
-                tuple(round(v, 9) for v in pos),
-                tuple(round(v, 12) for v in q),
-            )
-        )
-    # Base: a disc just inside the ring's bottom, so lying cups rest on a ring board.
-    r_base = r1 - t / math.cos(alpha)
-    pieces.append(CollisionPiece("cylinder", (r_base, b / 2), (0.0, 0.0, b / 2)))
-    # A lying cup rests on a facet of the hull of its pieces. The boards are wider than
-    # the wall's chord near the base, so that facet is not quite one board's face: take
-    # the hull facet nearest the outward normal of the board on the own -y side.
-    phi = -math.pi / 2
-    board = np.array(
-        [math.cos(alpha) * math.cos(phi), math.cos(alpha) * math.sin(phi), -math.sin(alpha)]
-    )
-    normal = _nearest_hull_normal(pieces, board)
-    return (
-        verts,
-        faces,
-        pieces,
-        {"taper_deg": math.degrees(alpha), "lying_down_normal": [_fmt(v) for v in normal]},
-    )
-
-
-def _corners(piece: CollisionPiece) -> np.ndarray:
-    """The 8 corners of a box piece in the own frame."""
-    from trimesh import transformations as tf
-
-    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-    rot = tf.quaternion_matrix(piece.quat)[:3, :3]
-    return (signs * np.asarray(piece.size)) @ rot.T + np.asarray(piece.pos)
-
-
-def _nearest_hull_normal(pieces, direction: np.ndarray) -> np.ndarray:
-    """Outward normal of the hull facet of the box pieces nearest ``direction``."""
-    import trimesh
-
-    pts = np.vstack([_corners(p) for p in pieces if p.kind == "box"])
-    hull = trimesh.convex.convex_hull(pts)
-    normals = np.asarray(hull.face_normals)
-    return normals[int(np.argmax(normals @ direction))]
-
-
-def _soda_can(spec: ObjectSpec):
-    r, h = spec.diameter / 2, spec.height
-    lid, neck = 1.065, 0.45  # 202 end (2 2/16 in), neck taper length
-    profile = [
-        (0.0, 0.40),
-        (1.0, 0.0),
-        (r, 0.30),
-        (r, h - neck),
-        (lid, h - 0.05),
-        (lid, h),
-        (lid - 0.06, h - 0.12),
-        (0.0, h - 0.12),
-    ]
-    verts, faces = _revolve(profile)
-    # The neck's hull stays a hair inside the body's radius, so a lying can rests on its
-    # smooth body cylinder alone; touching both, it rocks between cylinder and facets.
-    pieces = [
-        _cylinder(r, 0.0, h - neck),
-        CollisionPiece("mesh", vertices=_ring([(r - HULL_INSET, h - neck), (lid, h)], 24)),
-    ]
-    return verts, faces, pieces, {}
-
-
-def _plain_can(spec: ObjectSpec):
-    r, h = spec.diameter / 2, spec.height
-    verts, faces = _revolve([(0.0, 0.0), (r, 0.0), (r, h), (0.0, h)])
-    return verts, faces, [_cylinder(r, 0.0, h)], {}
-
-
-def bottle_profile(spec: ObjectSpec) -> tuple[list[tuple[float, float]], float, float, float]:
-    """(profile, shoulder start z, neck start z, cap radius) of a soda bottle, inches."""
-    r, h = spec.diameter / 2, spec.height
-    body_top = 0.61 * h
-    neck_z = 0.84 * h
-    neck_r = 0.21 * spec.diameter
-    cap_r = 0.23 * spec.diameter
-    profile = [(0.0, 0.15), (r - 0.2, 0.0), (r, 0.25), (r, body_top)]
-    for k in range(1, 8):  # quarter-ellipse shoulder: convex, like a PET soda shoulder
-        th = k * math.pi / 2 / 8
-        profile.append(
-            (neck_r + (r - neck_r) * math.cos(th), body_top + (neck_z - body_top) * math.sin(th))
-        )
-    cap_z = neck_z + 0.06 * h
-    profile += [(neck_r, neck_z), (neck_r, cap_z), (cap_r, cap_z), (cap_r, h), (0.0, h)]
-    return profile, body_top, neck_z, cap_r
-
-
-def _bottle(spec: ObjectSpec):
-    profile, body_top, neck_z, cap_r = bottle_profile(spec)
-    verts, faces = _revolve(profile)
-    shoulder = [
-        (min(r_, spec.diameter / 2 - HULL_INSET), z) for r_, z in profile if body_top <= z <= neck_z
-    ]  # inset: see _soda_can
-    pieces = [
-        _cylinder(spec.diameter / 2, 0.0, body_top),
-        CollisionPiece("mesh", vertices=_ring(shoulder, 24)),
-        _cylinder(cap_r, neck_z, spec.height),
-    ]
-    return verts, faces, pieces, {}
-
-
-def _box_mesh(lo, hi):
-    """Vertices and outward-wound faces of an axis-aligned box."""
-    import trimesh
-
-    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
-    m = trimesh.creation.box(extents=hi - lo)
-    return np.asarray(m.vertices) + (lo + hi) / 2, np.asarray(m.faces, np.int64)
-
-
-def _box_extents(spec: ObjectSpec):
-    x, y, z = (v * INCH for v in spec.size)
-    return np.array([-x / 2, -y / 2, 0.0]), np.array([x / 2, y / 2, z])
-
-
-def _closed_box(spec: ObjectSpec):
-    lo, hi = _box_extents(spec)
-    verts, faces = _box_mesh(lo, hi)
-    half = tuple((hi - lo) / 2)
-    return verts, faces, [CollisionPiece("box", half, tuple((hi + lo) / 2))], {}
-
-
-def _open_box(spec: ObjectSpec):
-    """Five boards of thickness ``wall``; the +x face is the opening."""
-    lo, hi = _box_extents(spec)
-    t = spec.wall * INCH
-    ilo = lo + np.array([t, t, t])  # the cavity: inset by t except at the opening
-    ihi = hi - np.array([0.0, t, t])
-    ihi[0] = hi[0]
-    verts, faces = _open_box_surface(lo, hi, ilo, ihi)
-    boards = [  # (lo, hi) of each board
-        ((lo[0], lo[1], lo[2]), (lo[0] + t, hi[1], hi[2])),  # back (closed face)
-        ((lo[0] + t, lo[1], lo[2]), (hi[0], lo[1] + t, hi[2])),  # -y side
-        ((lo[0] + t, hi[1] - t, lo[2]), (hi[0], hi[1], hi[2])),  # +y side
-        ((lo[0] + t, lo[1] + t, lo[2]), (hi[0], hi[1] - t, lo[2] + t)),  # -z end
-        ((lo[0] + t, lo[1] + t, hi[2] - t), (hi[0], hi[1] - t, hi[2])),  # +z end
-    ]
-    pieces = [
-        CollisionPiece(
-            "box", tuple((np.array(b) - np.array(a)) / 2), tuple((np.array(b) + np.array(a)) / 2)
-        )
-        for a, b in boards
-    ]
-    return verts, faces, pieces, {}
-
-
-def _open_box_surface(lo, hi, ilo, ihi):
-    """A watertight wall solid: a box with a cavity that opens through its +x face."""
-    o = np.array(
-        [
-            [lo[0], lo[1], lo[2]],
-            [lo[0], hi[1], lo[2]],
-            [lo[0], hi[1], hi[2]],
-            [lo[0], lo[1], hi[2]],
-            [hi[0], lo[1], lo[2]],
-            [hi[0], hi[1], lo[2]],
-            [hi[0], hi[1], hi[2]],
-            [hi[0], lo[1], hi[2]],
-        ]
-    )
-    i = np.array(
-        [
-            [ilo[0], ilo[1], ilo[2]],
-            [ilo[0], ihi[1], ilo[2]],
-            [ilo[0], ihi[1], ihi[2]],
-            [ilo[0], ilo[1], ihi[2]],
-            [ihi[0], ilo[1], ilo[2]],
-            [ihi[0], ihi[1], ilo[2]],
-            [ihi[0], ihi[1], ihi[2]],
-            [ihi[0], ilo[1], ihi[2]],
-        ]
-    )
-    verts = np.vstack([o, i])
-    quads = [  # outside, counter-clockwise seen from outside
-        (0, 3, 2, 1),  # -x back
-        (0, 4, 7, 3),  # -y
-        (1, 2, 6, 5),  # +y
-        (0, 1, 5, 4),  # -z
-        (3, 7, 6, 2),  # +z
-        # inside of the cavity, facing into it (reversed)
-        (8, 9, 10, 11),  # back
-        (8, 11, 15, 12),  # -y wall
-        (9, 13, 14, 10),  # +y wall
-        (8, 12, 13, 9),  # -z wall
-        (11, 10, 14, 15),  # +z wall
-        # the rim on the +x face: outer rectangle minus the cavity opening
-        (4, 5, 13, 12),
-        (5, 6, 14, 13),
-        (6, 7, 15, 14),
-        (7, 4, 12, 15),
-    ]
-    faces = []
-    for a, b, c, d in quads:
-        faces += [(a, b, c), (a, c, d)]
-    return verts, np.array(faces, np.int64)
-
-
-_BUILDERS = {"cup": _cup, "bottle": _bottle, "box": _closed_box, "open-box": _open_box}
-
-
 def generate(spec: ObjectSpec) -> Geometry:
     """Build the geometry of ``spec``'s physical object in memory (needs trimesh)."""
     if spec.shape == "can":
         # The soda can's necked, recessed lid has fixed 12 oz-can proportions; other cans
         # (the tennis can, user cans) are plain closed cylinders.
-        builder = _soda_can if spec.geometry_key.startswith("soda-can") else _plain_can
+        builder = soda_can if spec.geometry_key.startswith("soda-can") else plain_can
     else:
-        builder = _BUILDERS[spec.shape]
+        builder = BUILDERS[spec.shape]
     verts, faces, pieces, info = builder(spec)
     verts = np.round(verts, 7)  # 0.1 um: stable text, far below any sensing scale
     shell_mass = spec.mass - spec.contents_mass
     com, inertia = shell_inertia(verts, faces, shell_mass)
-    if _axisymmetric(spec.shape):
+    if axisymmetric(spec.shape):
         # On the axis exactly (not where the nudged hub vertices put it): a lying can whose
         # centre of mass sits a fraction of a millimetre off its axis rolls to bring it down.
         com[:2] = 0.0
@@ -449,8 +160,9 @@ def generate(spec: ObjectSpec) -> Geometry:
         inertia[:2] = inertia[:2].mean()
     parts = [(shell_mass, com, inertia)]
     if spec.contents_mass > 0:  # three tennis balls stacked on the axis (thin shells)
-        n, h = 3, spec.height * INCH
-        r_ball = min(spec.diameter * INCH / 2 - spec.wall * INCH, h / (2 * n))
+        height, diameter = dims(spec, "height", "diameter")
+        n, h = 3, height * INCH
+        r_ball = min(diameter * INCH / 2 - spec.wall * INCH, h / (2 * n))
         m_ball = spec.contents_mass / n
         i_ball = 2.0 / 3.0 * m_ball * r_ball**2
         for k in range(n):
@@ -466,11 +178,6 @@ def generate(spec: ObjectSpec) -> Geometry:
 
 
 # ------------------------------------------------------------------ files on disk
-
-
-def _fmt(x: float) -> float:
-    """Ten significant digits, and never -0.0, so the text is stable across platforms."""
-    return float(f"{x:.10g}") + 0.0
 
 
 def write_geometry(geom: Geometry, spec: ObjectSpec, folder: Path) -> list[Path]:
@@ -495,12 +202,12 @@ def write_geometry(geom: Geometry, spec: ObjectSpec, folder: Path) -> list[Path]
             "closed": geom.closed,
         },
         "inertial": {
-            "mass": _fmt(geom.mass),
-            "com": [_fmt(v) for v in geom.com],
-            "fullinertia": [_fmt(v) for v in geom.inertia],
+            "mass": stable_float(geom.mass),
+            "com": [stable_float(v) for v in geom.com],
+            "fullinertia": [stable_float(v) for v in geom.inertia],
         },
         "collision": [_piece_json(p) for p in geom.pieces],
-        "info": {k: _fmt(v) if isinstance(v, float) else v for k, v in geom.info.items()},
+        "info": {k: stable_float(v) if isinstance(v, float) else v for k, v in geom.info.items()},
     }
     js = folder / "object.json"
     js.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n", encoding="utf-8")
@@ -522,11 +229,15 @@ _GEOMETRY_FIELDS = (
 
 
 def _piece_json(p: CollisionPiece) -> dict:
-    d = {"kind": p.kind, "pos": [_fmt(v) for v in p.pos], "quat": [_fmt(v) for v in p.quat]}
+    d = {
+        "kind": p.kind,
+        "pos": [stable_float(v) for v in p.pos],
+        "quat": [stable_float(v) for v in p.quat],
+    }
     if p.kind == "mesh":
-        d["vertices"] = [[_fmt(v) for v in pt] for pt in p.vertices]
+        d["vertices"] = [[stable_float(v) for v in pt] for pt in p.vertices]
     else:
-        d["size"] = [_fmt(v) for v in p.size]
+        d["size"] = [stable_float(v) for v in p.size]
     return d
 
 
