@@ -44,7 +44,7 @@ _LAZY = {
     "World": "hero_sim.world.scene",
     "get_object": "hero_sim.world.catalog",
     "Referee": "hero_sim.grasping.referee",
-    "RobotEnvironment": "hero_sim.task.probe",
+    "RobotEnvironment": "hero_sim.task.environment",
     "RobotProbe": "hero_sim.task.probe",
     "ROBOT_LEARNER_PARAMS": "hero_sim.task.runner",
 }

@@ -166,7 +166,7 @@ def without_speed(r: dict) -> dict:
 
 def replay(scenario, seed: int) -> dict:
     """CS-ID3 through the env on the first run's stream, beside the built-in run."""
-    spec = plan_runs(scenario, ["cs-id3"], seed)[0]
+    spec = plan_runs(scenario.task(), ["cs-id3"], seed)[0]
     built_in = run_one(spec)
     env = gym.make(ENV_ID, scenario=scenario, debrief=True)
     agent = LearnerAgent("cs-id3", env.unwrapped.features)

@@ -103,7 +103,7 @@ def bench_real_run(name: str, repeat: int) -> None:
 
     scenario = load_scenario(name)
     knowledge = prepare_knowledge(scenario)
-    spec = plan_runs(scenario, scenario.learners[:1], scenario.seed, knowledge)[0]
+    spec = plan_runs(scenario.task(), scenario.learners[:1], scenario.seed, knowledge)[0]
     spec = replace(spec, with_trace=False)
     import_s = float(
         subprocess.run(

@@ -44,7 +44,7 @@ def main() -> None:
     t0 = time.perf_counter()
     knowledge = prepare_knowledge(sc)
     prepare = time.perf_counter() - t0
-    specs = plan_runs(sc, [args.learner], sc.seed, knowledge)[: args.runs]
+    specs = plan_runs(sc.task(), [args.learner], sc.seed, knowledge)[: args.runs]
     totals = {"wall": 0.0, "physics": 0.0, "raycast": 0.0, "probe": 0.0}
     objects = 0
     for spec in specs:

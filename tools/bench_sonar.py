@@ -251,7 +251,7 @@ def run_phase(scenario: str, json_out: str | None = None) -> None:
     t0 = time.perf_counter()
     knowledge = prepare_knowledge(sc)
     prepared = time.perf_counter() - t0
-    spec = plan_runs(sc, ["cs-id3"], sc.seed, knowledge)[0]
+    spec = plan_runs(sc.task(), ["cs-id3"], sc.seed, knowledge)[0]
     count = {"procedures": 0, "pings": 0, "cpu": 0.0}
     real = procedures.run_procedure
 

@@ -100,7 +100,7 @@ class ApproachRecognizeEnv(gym.Env):
         self.error_cost, self.budget_s, self.max_steps = float(error_cost), budget_s, max_steps
         self.debrief = bool(debrief)
         self.object_names = self._object_names(objects)
-        self.robot = environment(self.scenario)
+        self.robot = environment(self.scenario.task())
         self.features = list(self.robot.features)
         self.feature_names = [f.name for f in self.features]
         # The robot's own class order (it is the order a guess tries them in), then the

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-from hero_sim.senses.vision import observe
+from hero_sim.senses.vision import Sighting, observe
 from hero_sim.world.catalog import get_object
 from hero_sim.world.scene import World
 
@@ -80,13 +80,6 @@ class Referee:
             self._sightings[key] = observe(world, keep_images=False)
         return self._sightings[key]
 
-    def share_sighting(self, obj, sighting, placement=None) -> None:
-        """Use a sighting someone already took of ``obj`` at ``placement`` (same world,
-        same placement: the camera would see the same), instead of taking it again."""
-        spec = self.resolve(obj)
-        placement = self.placement if placement is None else tuple(map(float, placement))
-        self._sightings.setdefault((spec, placement), sighting)
-
     # ------------------------------------------------------------- attempts
     def draw(
         self, placement=None, noise: GraspNoise | None = None, rng=None
@@ -109,6 +102,8 @@ class Referee:
         noise: GraspNoise | None = None,
         rng=None,
         error: ExecutionError | None = None,
+        world: World | None = None,
+        sighting: Sighting | None = None,
     ) -> GraspOutcome:
         """Execute ``procedure`` from approach orientation ``theta_deg`` in physics.
 
@@ -122,6 +117,9 @@ class Referee:
             noise, rng: execution noise and the generator of its draws.
             error: an already drawn error (then ``placement`` is taken as really put
                 and nothing is drawn).
+            world, sighting: the caller's compiled world holding ``obj`` and overhead
+                vision's sighting of it at ``placement``, when it has them (default: the
+                referee's own, compiled and observed once).
 
         The object is freshly placed at rest first and seen by overhead vision where it
         really lies. The outcome is memoised by the full starting state.
@@ -135,8 +133,9 @@ class Referee:
         key = (spec, placement, proc, float(theta_deg) % 360.0, error)
         outcome = self._memo.get(key)
         if outcome is None:
-            sighting = self.sighting(spec, placement)
-            world = self.world(spec)
+            if sighting is None:
+                sighting = self.sighting(spec, placement)
+            world = self.world(spec) if world is None else world
             world.place_object(*placement)
             outcome = run_grasp(world, proc, float(theta_deg), sighting, error=error)
             self._memo[key] = outcome
@@ -151,11 +150,14 @@ class Referee:
         on_frame,
         placement=None,
         error: ExecutionError | None = None,
+        world: World | None = None,
+        sighting: Sighting | None = None,
     ) -> GraspOutcome:
         """Simulate an attempt again, handing frames to ``on_frame(data)`` (a recording).
 
         ``placement`` (as really put) and ``error`` name the starting state of the
-        attempt to replay (a perturbed one: the values :meth:`draw` gave). Physics is
+        attempt to replay (a perturbed one: the values :meth:`draw` gave); ``world`` and
+        ``sighting`` as for :meth:`attempt`. Physics is
         deterministic, so the replay must end as the memoised attempt did; a mismatch is
         an error, not something to paper over.
         """
@@ -163,8 +165,9 @@ class Referee:
         proc = get_procedure(procedure).name
         placement = self.placement if placement is None else tuple(map(float, placement))
         error = ExecutionError() if error is None else error
-        sighting = self.sighting(spec, placement)
-        world = self.world(spec)
+        if sighting is None:
+            sighting = self.sighting(spec, placement)
+        world = self.world(spec) if world is None else world
         world.place_object(*placement)
         outcome = run_grasp(world, proc, float(theta_deg), sighting, on_frame=on_frame, error=error)
         key = (spec, placement, proc, float(theta_deg) % 360.0, error)

@@ -2,13 +2,10 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from hero_sim.task.spec import RobotTask
 
 from .paper import paper_table
 from .tables import format_learners
-
-if TYPE_CHECKING:
-    from hero_sim.scenarios.robot import RobotScenario
 
 
 def _per_run(test: dict) -> str:
@@ -23,7 +20,7 @@ def _fmt(v, digits=0) -> str:
     return f"{v:.{digits}f}" if isinstance(v, float) else str(v)
 
 
-def format_robot(doc: dict, scenario: RobotScenario) -> str:
+def format_robot(doc: dict, scenario: RobotTask) -> str:
     """The human-readable report of a robot scenario."""
     lines = [f"{scenario.name}: {scenario.description}".rstrip(": ")]
     blocks = doc["learners"]

@@ -108,7 +108,7 @@ from hero_sim.sweep import (
     run_sweep,
     sweep_identity_of,
 )
-from hero_sim.task.probe import FAILURE_EFFECTS, NO_GRAB_MODES, ObjectKnowledge
+from hero_sim.task.knowledge import ObjectKnowledge
 from hero_sim.task.runner import (
     PrepareSpec,
     RunSpec,
@@ -117,7 +117,9 @@ from hero_sim.task.runner import (
     prepare_object,
     run_one,
 )
+from hero_sim.task.spec import RobotTask
 from hero_sim.task.tree_costs import full_tour_cost
+from hero_sim.task.variation import DEFAULT_OFFSET_IN, FAILURE_EFFECTS, NO_GRAB_MODES, Variation
 from hero_sim.units import m_to_in
 from hero_sim.world.catalog import (
     CATALOG,
@@ -180,6 +182,39 @@ class RobotScenario(Common):
         return {
             n: get_object(n, self.user_objects) for n in dict.fromkeys(self.training + self.test)
         }
+
+    def variation(self) -> Variation:
+        """How the world of the runs varies (the placement and noise keys)."""
+        offset = self.placement_offset_in
+        if offset is None:
+            offset = DEFAULT_OFFSET_IN if self.execution_noise else 0.0
+        return Variation(
+            yaw=self.placement_yaw,
+            offset_sigma_in=float(offset),
+            execution_noise=self.execution_noise,
+            failure_effects=self.failure_effects,
+            no_grab=self.no_grab,
+        )
+
+    def task(self) -> RobotTask:
+        """What the runs need of this scenario: the task layer's spec."""
+        return RobotTask(
+            name=self.name,
+            objects=self.objects(),
+            training=self.training,
+            test=self.test,
+            params=self.params,
+            window=self.window,
+            max_objects=self.max_objects,
+            orders=self.orders,
+            start_poses=self.start_poses,
+            noise=self.noise,
+            grasp_costs=self.grasp_costs,
+            variation=self.variation(),
+            compare_trees=self.compare_trees,
+            test_passes=self.test_passes,
+            description=self.description,
+        )
 
 
 def _object_list(t: Table, key: str, names: set[str], required: bool) -> tuple[str, ...]:
@@ -348,10 +383,8 @@ def prepare_knowledge(
     scenario: RobotScenario, executor=None, progress: bool = False
 ) -> dict[str, ObjectKnowledge]:
     """:func:`prepare_object` for every object of the scenario, on ``executor``."""
-    specs = [
-        PrepareSpec(key=f"prepare/{slug}", scenario=scenario, slug=slug)
-        for slug in scenario.objects()
-    ]
+    task = scenario.task()
+    specs = [PrepareSpec(key=f"prepare/{slug}", task=task, slug=slug) for slug in task.objects]
     done = run_sweep(
         specs,
         prepare_object,
@@ -372,7 +405,7 @@ def execute_run(spec: RunSpec) -> dict:
     recorder = None
     if spec.record_path:
         recorder = RerunRecorder(
-            spec.record_path, spec.scenario.name, spec.seed, run_index=spec.run_number
+            spec.record_path, spec.task.name, spec.seed, run_index=spec.run_number
         )
     try:
         out = run_one(spec, observer=recorder, on_object=report_objects)
@@ -455,7 +488,8 @@ def run_robot(
     knowledge = prepare_knowledge(scenario, executor, progress)
     t_prepare = time.perf_counter() - t0
 
-    specs = plan_runs(scenario, learners, seed, knowledge)
+    task = scenario.task()
+    specs = plan_runs(task, learners, seed, knowledge)
     if library_in or library_out:
         specs = [
             dataclasses.replace(
@@ -482,7 +516,7 @@ def run_robot(
     if first_test is not None:
         extra["test"] = first_test
     # The cost of measuring everything, for comparison (same start poses, same objects).
-    env = environment(scenario, knowledge=knowledge)
+    env = environment(task, knowledge=knowledge)
     extra["all_features_cost"] = float(
         np.mean(
             [
@@ -580,4 +614,4 @@ def run(scenario: RobotScenario, learners: Sequence[str], options: RunOptions) -
         library_in=options.library_in,
         library_out=options.library_out,
     )
-    return ScenarioResult(scenario.name, KIND, seed, doc, format_robot(doc, scenario))
+    return ScenarioResult(scenario.name, KIND, seed, doc, format_robot(doc, scenario.task()))

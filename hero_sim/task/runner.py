@@ -39,7 +39,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import Any
 
 import numpy as np
 
@@ -52,12 +52,12 @@ from hero_sim import events as ev
 from hero_sim.results import jsonable, trace
 from hero_sim.world.visual_meshes import body_names, object_mesh, visual_meshes
 
-from .probe import DEFAULT_OFFSET_IN, ObjectKnowledge, RobotEnvironment, RobotProbe, Variation
+from .environment import RobotEnvironment
+from .knowledge import ObjectKnowledge
+from .probe import RobotProbe
+from .spec import RobotTask
 from .tree_costs import compare_trees
 from .tree_view import snapshot
-
-if TYPE_CHECKING:  # the scenario is a parsed file of the layer above; runs only read it
-    from hero_sim.scenarios.robot import RobotScenario
 
 #: Learner parameters the robot task uses unless the scenario's [params] says otherwise:
 #: CS-ID3 identifies by the framework's distance over every known value, the best matched
@@ -72,7 +72,7 @@ class RunSpec:
     """One run, picklable. ``key`` names it uniquely within its scenario and seed."""
 
     key: str
-    scenario: RobotScenario
+    task: RobotTask
     learner: str
     order_index: int
     start_index: int
@@ -86,19 +86,19 @@ class RunSpec:
     knowledge: Mapping[str, ObjectKnowledge] = field(default_factory=dict, compare=False)
 
 
-def learner_params(scenario: RobotScenario, name: str) -> dict:
+def learner_params(task: RobotTask, name: str) -> dict[str, Any]:
     params = dict(ROBOT_LEARNER_PARAMS.get(name, {}))
-    params.update(scenario.params.get(name, {}))
+    params.update(task.params.get(name, {}))
     return params
 
 
-def object_order(scenario: RobotScenario, seed: int, order_index: int) -> list[str]:
+def object_order(task: RobotTask, seed: int, order_index: int) -> list[str]:
     rng = np.random.default_rng([seed, 1, order_index])
-    return [scenario.training[i] for i in rng.permutation(len(scenario.training))]
+    return [task.training[i] for i in rng.permutation(len(task.training))]
 
 
 def plan_runs(
-    scenario: RobotScenario,
+    task: RobotTask,
     learners: Sequence[str],
     seed: int,
     knowledge: Mapping[str, ObjectKnowledge] | None = None,
@@ -107,12 +107,12 @@ def plan_runs(
     specs = []
     for name in learners:
         first = True
-        for o in range(scenario.orders):
-            for s, start in enumerate(scenario.start_poses):
+        for o in range(task.orders):
+            for s, start in enumerate(task.start_poses):
                 specs.append(
                     RunSpec(
                         key=f"{name}/order{o}/start{s}",
-                        scenario=scenario,
+                        task=task,
                         learner=name,
                         order_index=o,
                         start_index=s,
@@ -127,28 +127,18 @@ def plan_runs(
     return specs
 
 
-def variation(scenario: RobotScenario) -> Variation:
-    """How the world of the scenario's runs varies (its placement and noise keys)."""
-    offset = scenario.placement_offset_in
-    if offset is None:
-        offset = DEFAULT_OFFSET_IN if scenario.execution_noise else 0.0
-    return Variation(
-        yaw=scenario.placement_yaw,
-        offset_sigma_in=float(offset),
-        execution_noise=scenario.execution_noise,
-        failure_effects=scenario.failure_effects,
-        no_grab=scenario.no_grab,
-    )
-
-
-def environment(scenario: RobotScenario, knowledge=None, observer=None) -> RobotEnvironment:
+def environment(
+    task: RobotTask,
+    knowledge: Mapping[str, ObjectKnowledge] | None = None,
+    observer: ev.Observer | None = None,
+) -> RobotEnvironment:
     return RobotEnvironment(
-        scenario.objects(),
-        noise=scenario.noise,
-        grasp_costs=scenario.grasp_costs,
+        task.objects,
+        noise=task.noise,
+        grasp_costs=task.grasp_costs,
         knowledge=knowledge,
         observer=observer,
-        variation=variation(scenario),
+        variation=task.variation,
     )
 
 
@@ -158,17 +148,17 @@ class PrepareSpec:
     """One object's physics to simulate before the runs (a sweep spec)."""
 
     key: str
-    scenario: RobotScenario
+    task: RobotTask
     slug: str
 
 
 def prepare_object(spec: PrepareSpec) -> dict:
     """Simulate what every run will need of one object (see the module doc); JSON-ready."""
-    env = environment(spec.scenario)
+    env = environment(spec.task)
     v = env.variation
     return env.fill(
         spec.slug,
-        sensing=not spec.scenario.noise and v.fixed_placement,
+        sensing=not spec.task.noise and v.fixed_placement,
         grasping=v.memo_ok or v.no_grab == "teacher",
     ).to_json()
 
@@ -214,7 +204,7 @@ def run_one(
     Returns:
         The run's JSON-ready result.
     """
-    sc = spec.scenario
+    sc = spec.task
     t0 = time.perf_counter()
     obs = observer
     env = environment(sc, knowledge={k: v for k, v in spec.knowledge.items()}, observer=obs)
@@ -334,7 +324,7 @@ def _announce_run(obs, env: RobotEnvironment, spec: RunSpec, order: list[str]) -
     ids = env.frames.ids(world)
     obs(
         ev.RunStarted(
-            scenario=spec.scenario.name,
+            scenario=spec.task.name,
             learner=spec.learner,
             run_index=spec.run_number,
             seed=spec.seed,
@@ -401,9 +391,9 @@ def _test_phase(
     ``repeats``. A recording shows the test objects after the training ones on the
     ``object`` timeline.
     """
-    slugs = spec.scenario.test
+    slugs = spec.task.test
     passes = []
-    for n_pass in range(spec.scenario.test_passes):
+    for n_pass in range(spec.task.test_passes):
         objects, first, overall, costs = [], 0, 0, []
         for j, slug in enumerate(slugs):
             # The first pass keeps the seeds it always had; later ones add the pass.

@@ -13,7 +13,8 @@ from cslearn.framework import ObjectRecord, ObjectState
 from cslearn.library import Example, Library
 from cslearn.measures import get_measure
 from cslearn.tree import build_tree, tree_cost
-from hero_sim.task.probe import RobotEnvironment, RobotProbe
+from hero_sim.task.environment import RobotEnvironment
+from hero_sim.task.probe import RobotProbe
 
 #: Candidate orders the tree comparison averages over (see :func:`compare_trees`).
 TREE_ORDERS = 8
@@ -45,7 +46,7 @@ def compare_trees(spec, env: RobotEnvironment, learner) -> dict:
     their costs averaged. These are batch trees, so the best score wins outright (no tie
     tolerance: the learner's tolerance only keeps an incremental tree from flapping).
     """
-    slugs = list(dict.fromkeys(spec.scenario.training))
+    slugs = list(dict.fromkeys(spec.task.training))
     learned = {e.name: e.label for e in learner.library.examples if e.label}
     complete = Library(env.features)
     described: dict[str, dict] = {}
@@ -110,9 +111,9 @@ class RecordedProbe(RobotProbe):
         super().__init__(env, slug, start, np.random.default_rng(0))
         self._recorded: dict[str, dict] = {}  # procedure instance -> its values
         for name, value in values.items():
-            self._recorded.setdefault(self._by_name[name].group_key, {})[name] = value
+            self._recorded.setdefault(self.by_name[name].group_key, {})[name] = value
 
-    def _read(self, group: str, want_pings: bool) -> tuple[dict, list]:
+    def read(self, group: str, want_pings: bool) -> tuple[dict, list]:
         return dict(self._recorded.get(group, {})), []
 
 

@@ -13,7 +13,7 @@ from collections.abc import Callable
 from cslearn.features import Feature, Kind
 from cslearn.tree import Node
 from hero_sim import events as ev
-from hero_sim.task.probe import parse_position
+from hero_sim.task.environment import parse_position
 
 
 def _range(f: Feature, value) -> str:

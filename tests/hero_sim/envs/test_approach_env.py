@@ -104,7 +104,7 @@ def test_a_masked_action_is_a_no_op(env):
 
 
 def test_cs_id3_through_the_env_replays_the_built_in_run(quickstart):
-    spec = plan_runs(quickstart, ["cs-id3"], quickstart.seed)[0]
+    spec = plan_runs(quickstart.task(), ["cs-id3"], quickstart.seed)[0]
     built_in = run_one(spec)
     env = gym.make(ENV_ID, scenario=quickstart, debrief=True)
     agent = LearnerAgent("cs-id3", env.unwrapped.features)

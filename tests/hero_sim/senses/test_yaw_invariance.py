@@ -101,7 +101,7 @@ def test_rotated_names():
 
 
 def test_placement_yaw_reaches_vision_placement_and_the_referee():
-    from hero_sim.task.probe import RobotEnvironment
+    from hero_sim.task.environment import RobotEnvironment
     from hero_sim.world.catalog import get_object
 
     slug = "closed-box-10x10x10"
@@ -109,7 +109,7 @@ def test_placement_yaw_reaches_vision_placement_and_the_referee():
     s = env.sighting(slug)
     assert env.world(slug).rest_pose == (0.0, 0.0, 37.0)
     assert env.referee().placement == (0.0, 0.0, 37.0)
-    assert env.referee().sighting(get_object(slug)) is s  # the one sighting is shared
+    assert env.sighting(slug) is s  # seen once; the environment hands it to the referee
     assert (s.axis_deg - 37.0) % 90.0 == pytest.approx(0.0, abs=0.5)
     assert s.near_face(0) == pytest.approx(in_to_m(5.0), abs=in_to_m(0.06))
     values, _ = env.sense(slug, "H-Scan-0.3@6in,0deg", np.random.default_rng(0))

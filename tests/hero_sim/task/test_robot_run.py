@@ -227,7 +227,7 @@ def test_an_unstable_grasp_simulation_stops_with_a_clear_error(monkeypatch):
     from hero_sim.errors import SimulationError
     from hero_sim.grasping.controllers import GraspOutcome
     from hero_sim.grasping.referee import Referee
-    from hero_sim.task.probe import RobotEnvironment
+    from hero_sim.task.environment import RobotEnvironment
     from hero_sim.world.catalog import get_object
 
     def unstable(self, obj, procedure, theta_deg, placement=None, **_):

@@ -8,7 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from hero_sim.task.probe import RobotEnvironment, RobotProbe, Variation
+from hero_sim.task.environment import RobotEnvironment
+from hero_sim.task.probe import RobotProbe
+from hero_sim.task.variation import Variation
 from hero_sim.units import m_to_in
 from hero_sim.world.catalog import get_object
 

@@ -15,8 +15,7 @@ from hero_sim.task.classes import (
     round_footprint,
     saved_label,
 )
-from hero_sim.task.probe import Variation
-from hero_sim.task.runner import variation
+from hero_sim.task.variation import Variation
 
 BASE = """
 kind = "robot"
@@ -73,15 +72,15 @@ def test_no_grab_is_guessed_last_when_paid_for_in_attempts_first_when_a_teacher_
 
 def test_the_new_keys_default_to_a_world_where_nothing_varies(tmp_path):
     s = scenario(tmp_path, "")
-    v = variation(s)
+    v = s.variation()
     assert (s.failure_effects, s.no_grab, s.execution_noise) == ("reset", "attempts", False)
     assert v.memo_ok and v.offset_sigma_in == 0.0
-    noisy = variation(scenario(tmp_path, 'execution_noise = true\nplacement_yaw = "random"\n'))
+    noisy = scenario(tmp_path, 'execution_noise = true\nplacement_yaw = "random"\n').variation()
     assert noisy.offset_sigma_in == 0.5 and noisy.execution_noise and noisy.yaw == "random"
     listed = scenario(tmp_path, "placement_yaw = [0, 45.5]\nplacement_offset_in = 0\n")
-    assert listed.placement_yaw == (0.0, 45.5) and variation(listed).offset_sigma_in == 0.0
+    assert listed.placement_yaw == (0.0, 45.5) and listed.variation().offset_sigma_in == 0.0
     assert load_scenario("table8").failure_effects == "reset"
-    expanded = variation(load_scenario("expanded"))
+    expanded = load_scenario("expanded").variation()
     assert expanded.yaw == "random" and expanded.execution_noise and expanded.offset_sigma_in > 0
     assert load_scenario("aftermath").failure_effects == "physical"
 

@@ -12,7 +12,8 @@ from cslearn.framework import ObjectRecord, ObjectState
 from cslearn.library import Example, Library
 from cslearn.measures import get_measure
 from cslearn.tree import build_tree, classify
-from hero_sim.task.probe import RobotEnvironment, RobotProbe
+from hero_sim.task.environment import RobotEnvironment
+from hero_sim.task.probe import RobotProbe
 from hero_sim.task.tree_costs import TREE_ORDERS, RecordedProbe, compare_trees, mean_tree_cost
 from hero_sim.world.catalog import TRAINING, get_object
 
@@ -46,7 +47,7 @@ def described():
 
 def spec_for(objects):
     return SimpleNamespace(
-        scenario=SimpleNamespace(training=list(objects)),
+        task=SimpleNamespace(training=list(objects)),
         start=START,
         seed=0,
         order_index=0,
