@@ -1,5 +1,8 @@
 """The four learners of the paper, by name: ``cs-id3``, ``id3``, ``cs-ibl``, ``ibl``; and
-``cs-id3-la``, CS-ID3 with a lookahead selection (:mod:`cslearn.lookahead`)."""
+``cs-id3-la``, CS-ID3 with a lookahead selection (:mod:`cslearn.lookahead`); and the
+classic test-cost trees on the same loop: ``eg2`` (Núñez 1991), ``idx`` (Norton 1989),
+``icet`` (Turney 1995), ``mincost`` (Ling et al. 2004) and ``cs-opt`` (the minimum
+expected-cost tree over the library)."""
 
 from __future__ import annotations
 
@@ -10,8 +13,13 @@ from ..features import Feature
 from ..framework import Learner
 from .cs_ibl import CSIBL
 from .cs_id3 import CSID3, CSID3Lookahead
+from .cs_opt import CSOpt
+from .eg2 import EG2
 from .ibl import IBL
+from .icet import ICET
 from .id3 import ID3
+from .idx import IDX
+from .mincost import MinCost
 
 LEARNERS: dict[str, type[Learner]] = {
     "cs-id3": CSID3,
@@ -19,6 +27,11 @@ LEARNERS: dict[str, type[Learner]] = {
     "cs-ibl": CSIBL,
     "ibl": IBL,
     "cs-id3-la": CSID3Lookahead,
+    "eg2": EG2,
+    "idx": IDX,
+    "icet": ICET,
+    "mincost": MinCost,
+    "cs-opt": CSOpt,
 }
 
 
@@ -38,4 +51,17 @@ def make_learner(name: str, features: Sequence[Feature], **params) -> Learner:
     return cls(features, **params)
 
 
-__all__ = ["LEARNERS", "make_learner", "CSID3", "CSID3Lookahead", "ID3", "CSIBL", "IBL"]
+__all__ = [
+    "LEARNERS",
+    "make_learner",
+    "CSID3",
+    "CSID3Lookahead",
+    "ID3",
+    "CSIBL",
+    "IBL",
+    "EG2",
+    "IDX",
+    "ICET",
+    "MinCost",
+    "CSOpt",
+]

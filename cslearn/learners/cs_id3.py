@@ -58,7 +58,7 @@ import numpy as np
 
 from ..features import Feature
 from ..framework import Learner, ObjectState
-from ..library import majority
+from ..library import Library, majority
 from ..lookahead import (
     DEFAULT_BEAM,
     Lookahead,
@@ -216,7 +216,7 @@ class CSID3(Learner):
         if node["idx"].size > self.CACHE_MIN and cand.size and node["idx_all"] is not None:
             table = self.counts.get(node["path"], node["idx_all"])
             g = gains_from_counts(table, cand, keep)
-        chooser = self._lazy_chooser(state, node, keep) if self.lookahead else None
+        chooser = self._lazy_chooser(state, node, keep) if self.searching else None
         step = node_step(
             lib,
             node["idx"],
@@ -315,7 +315,7 @@ class CSID3(Learner):
                     self.measure,
                     tolerance=self.tie_tolerance,
                     memory=self.memory,
-                    chooser_for=self._tree_chooser if self.lookahead else None,
+                    chooser_for=self._tree_chooser if self.searching else None,
                 ),
             )
         return self._tree_cache[1]
@@ -324,9 +324,20 @@ class CSID3(Learner):
     def _init_selection(self, lookahead, beam, error_cost) -> None:
         self.lookahead, self.lookahead_beam = check_lookahead(lookahead, beam)
         self.error_cost = check_error_cost(error_cost)
-        self._search = Lookahead(self.library, self.lookahead, self.lookahead_beam)
+        self._search = None  # made on first use (make_search), for this library
         self._mates = group_mates(self.features)
         self._choices: dict[tuple, tuple] = {}  # node -> lookahead choice (see _cached)
+
+    @property
+    def searching(self) -> bool:
+        """Whether a search (:meth:`make_search`) chooses the tests instead of the measure."""
+        return bool(self.lookahead)
+
+    def make_search(self, library: Library):
+        """The search that chooses tests when :attr:`searching`: the lookahead here; the
+        learners of :mod:`cslearn.learners.classic` give their own (an object with the
+        library as ``library`` and :meth:`Lookahead.choose`'s signature)."""
+        return Lookahead(library, self.lookahead, self.lookahead_beam)
 
     def _cached(self, key_path, idx, preferred, costs: np.ndarray, decide):
         """A node's lookahead choice, kept while its examples grew by at most
@@ -338,8 +349,8 @@ class CSID3(Learner):
         merges) or grew beyond the margin is searched again.
         """
         lib = self.library
-        if self._search.library is not lib:
-            self._search = Lookahead(lib, self.lookahead, self.lookahead_beam)
+        if self._search is None or self._search.library is not lib:
+            self._search = self.make_search(lib)
             self._choices.clear()
         key = (key_path, preferred, costs.tobytes())
         hit = self._choices.get(key)

@@ -41,3 +41,15 @@ def number_param(
         high = "" if math.isinf(maximum) else f" and <= {maximum:g}"
         raise InvalidValueError(f"{name}{what} must be >= {minimum:g}{high}, not {value!r}")
     return x
+
+
+def integer_param(name: str, value: object, minimum: int, maximum: int, meaning: str = "") -> int:
+    """``value`` as an int in ``[minimum, maximum]``, or :class:`InvalidValueError`
+    naming ``name`` (a float with a fraction, a bool or a string is refused)."""
+    x = number_param(name, value, minimum, maximum, meaning=meaning)
+    if int(x) != x:
+        what = f" ({meaning})" if meaning else ""
+        raise InvalidValueError(
+            f"{name}{what} must be an integer {minimum}..{maximum}, not {value!r}"
+        )
+    return int(x)
