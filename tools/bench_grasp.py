@@ -32,6 +32,7 @@ import numpy as np
 from mujoco import rollout
 
 from hero_sim.grasping import controllers as grasping
+from hero_sim.grasping.attempt import GraspRun
 from hero_sim.grasping.referee import Referee
 
 CASES = (
@@ -101,11 +102,11 @@ SCANS = ("look_height", "centre_on_object", "sonar_profile")
 @contextlib.contextmanager
 def timed_scans():
     """Time the attempt's wrist-sonar scans (first look, centring, height profile) as it
-    runs them, and note when its controller loop starts (the ``_Run`` is made just before
+    runs them, and note when its controller loop starts (the ``GraspRun`` is made just before
     the first physics step): yields ``[scan seconds, loop start]``, filled in as it runs."""
     total = [0.0, None]
     saved = {name: getattr(grasping, name) for name in SCANS}
-    run_init = grasping._Run.__init__
+    run_init = GraspRun.__init__
 
     def loop_start(self, *args, **kwargs):
         run_init(self, *args, **kwargs)
@@ -123,13 +124,13 @@ def timed_scans():
 
     for name, fn in saved.items():
         setattr(grasping, name, timed(fn))
-    grasping._Run.__init__ = loop_start
+    GraspRun.__init__ = loop_start
     try:
         yield total
     finally:
         for name, fn in saved.items():
             setattr(grasping, name, fn)
-        grasping._Run.__init__ = run_init
+        GraspRun.__init__ = run_init
 
 
 def bench_cases(repeat: int) -> None:

@@ -344,8 +344,10 @@ class Robot:
         self._arm_q = [int(model.joint(n).qposadr[0]) for n in ARM_JOINTS]
         self._arm_v = [int(model.joint(n).dofadr[0]) for n in ARM_JOINTS]
         self._base_v = [int(model.joint(n).dofadr[0]) for n in BASE_JOINTS]
-        self._finger_q = [int(model.joint(n).qposadr[0]) for n in ("finger_left", "finger_right")]
-        self._finger_v = [int(model.joint(n).dofadr[0]) for n in ("finger_left", "finger_right")]
+        fingers = ("finger_left", "finger_right")
+        #: qpos and qvel addresses of the two finger joints (left, right).
+        self.finger_qposadr = [int(model.joint(n).qposadr[0]) for n in fingers]
+        self.finger_dofadr = [int(model.joint(n).dofadr[0]) for n in fingers]
         self._base_u = [int(model.actuator(n).id) for n in BASE_JOINTS]
         self._arm_u = [int(model.actuator(n).id) for n in ARM_JOINTS]
         self.gripper_actuator = int(model.actuator("gripper").id)
@@ -435,7 +437,7 @@ class Robot:
         opening = min(max(opening, 0.0), GRIPPER_OPEN)
         self.data.ctrl[self.gripper_actuator] = opening
         if kinematic:
-            for qa, va in zip(self._finger_q, self._finger_v):
+            for qa, va in zip(self.finger_qposadr, self.finger_dofadr):
                 self.data.qpos[qa] = opening
                 self.data.qvel[va] = 0.0
 
@@ -443,7 +445,7 @@ class Robot:
     def gripper_opening(self) -> float:
         """The mean finger opening (m per finger)."""
         q = self.data.qpos
-        return 0.5 * float(q[self._finger_q[0]] + q[self._finger_q[1]])
+        return 0.5 * float(q[self.finger_qposadr[0]] + q[self.finger_qposadr[1]])
 
     def arm_ik(
         self,
@@ -619,7 +621,7 @@ class Robot:
         c, s = math.cos(yaw), math.sin(yaw)
         sh0, sh1 = self._shoulder[0], self._shoulder[1]
         cs0, ss1, ss0, cs1 = c * sh0, s * sh1, s * sh0, c * sh1
-        fingers = (float(qpos[self._finger_q[0]]), float(qpos[self._finger_q[1]]))
+        fingers = (float(qpos[self.finger_qposadr[0]]), float(qpos[self.finger_qposadr[1]]))
         ls, z = self.tool_length["sonar"], oz - self._shoulder[2]
         plans: list = []  # per wrist reach tried so far: its joints, shape and base offset
 

@@ -9,7 +9,8 @@ import mujoco
 import pytest
 
 from cslearn.errors import UnknownNameError
-from hero_sim.grasping.controllers import MIN_LIFT, get_procedure, run_grasp
+from hero_sim.grasping.controllers import get_procedure, run_grasp
+from hero_sim.grasping.phases import MIN_LIFT
 from hero_sim.grasping.table5 import APPROACHES, GRASPS, PROCEDURES
 from hero_sim.world.catalog import CATALOG
 from tests.paper_data import TABLE7
@@ -155,7 +156,7 @@ def _extent_by_full_scan(ranger, origin, direction, lo, hi):
     """The centring extent as first written: ping every sample, refine the outermost."""
     import numpy as np
 
-    from hero_sim.grasping import controllers as c
+    from hero_sim.grasping import scans as c
 
     def sees(t):
         return ranger.z(origin[0] + t * direction[0], origin[1] + t * direction[1]) > c.RAISED
@@ -184,7 +185,7 @@ def test_centring_extent_is_the_outermost_of_a_full_scan(referee, yaw):
     yawed, offset box seen with the base's localisation error."""
     import numpy as np
 
-    from hero_sim.grasping import controllers as c
+    from hero_sim.grasping import scans as c
     from hero_sim.grasping.noise import ExecutionError
     from hero_sim.senses import vision
 
@@ -196,7 +197,7 @@ def test_centring_extent_is_the_outermost_of_a_full_scan(referee, yaw):
     seen = 0
     for theta in (0.0, 90.0, 215.0):
         u = sighting.direction(theta)
-        ranger = c._Ranger(world, error, center, c.PROFILE_HEIGHT)
+        ranger = c.Ranger(world, error, center, c.PROFILE_HEIGHT)
         for direction in (u, np.array([-u[1], u[0]])):
             for lo, hi in ((-0.2, 0.2), (0.01, 0.2), (0.3, 0.4)):
                 got = ranger.extent(center, direction, lo, hi)

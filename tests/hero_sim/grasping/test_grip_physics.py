@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hero_sim.grasping import controllers
+from hero_sim.grasping import phases
 from hero_sim.grasping.controllers import CAUSES, run_grasp
 from hero_sim.grasping.noise import GraspNoise, draw_error, perturbed_placement
 from hero_sim.grasping.referee import Referee
@@ -80,7 +80,7 @@ def test_the_closing_ends_at_the_stall_with_the_squeeze_the_full_ramp_gives(widt
     # the referee sees; it only skips the ramp's idle rest.
     box = user(name=f"slab-{width_mm}", shape="box", size=[width_mm / 25.4, 3.5, 2.0], mass=0.03)
     stalled = attempt(box, "Front-Wrap")
-    monkeypatch.setattr(controllers, "STALL_UPDATES", 10**6)  # the ramp runs to its end
+    monkeypatch.setattr(phases, "STALL_UPDATES", 10**6)  # the ramp runs to its end
     full = attempt(box, "Front-Wrap")
     assert stalled.success and full.success
     assert stalled.steps < full.steps

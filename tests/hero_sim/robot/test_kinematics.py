@@ -151,7 +151,11 @@ def test_slid_poses_get_the_measured_distance(box_world, seed):
             point = (s * u[0] + 1e-6, s * u[1], height)
             pose = robot.pose_sonar(point, (0, 0, -1), heading, check=False, reach=0.30)
             base = pose.base
-            shape = (base[2], *robot.arm_qpos[1:4], *(float(x) for x in d.qpos[robot._finger_q]))
+            shape = (
+                base[2],
+                *robot.arm_qpos[1:4],
+                *(float(x) for x in d.qpos[robot.finger_qposadr]),
+            )
             before = dict(robot.clearance._measured)
             got = robot.clearance.distance(d, POSE_MARGIN_M, shape, base)
             skipped += before.get(shape) is not None
