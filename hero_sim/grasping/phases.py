@@ -170,9 +170,18 @@ def close(
     return None, force
 
 
-def _crushed(run: GraspRun, verdicts: Verdicts, crush: float, **measured) -> GraspOutcome:
+def _crushed(
+    run: GraspRun,
+    verdicts: Verdicts,
+    crush: float,
+    held: float = 0.0,
+    drift: tuple[float, float] = (0.0, 0.0),
+    look: tuple | None = None,
+    force: tuple[float, float] = (0.0, 0.0),
+    perceived: bool = False,
+) -> GraspOutcome:
     detail = f"a finger pressed {run.max_force:.1f} N on a wall that gives at {crush:.0f} N"
-    return verdicts.outcome(False, "crushed", detail, **measured)
+    return verdicts.outcome(False, "crushed", detail, held, drift, look, force, perceived)
 
 
 def lift(
@@ -259,12 +268,11 @@ def judge(
     held, drift, seen = carried
     hand_rise = float(run.d.site_xpos[run.robot.pinch_site][2] - run.plan.grasp[2])
     perceived = bool(seen[3] and seen[4] and hand_rise >= MIN_LIFT)
-    measured = {"held": held, "drift": drift, "look": seen, "force": force, "perceived": perceived}
     if run.max_force > crush:
-        return _crushed(run, verdicts, crush, **measured)
+        return _crushed(run, verdicts, crush, held, drift, seen, force, perceived)
     if held >= HOLD_S - 1e-9:
         detail = f"lifted {run.rise() / 0.0254:.1f} in and carried {HOLD_S:.0f} s"
-        return verdicts.outcome(True, None, detail, **measured)
+        return verdicts.outcome(True, None, detail, held, drift, seen, force, perceived)
     if not (seen[0] or seen[1]) and run.rise() < MIN_LIFT:
         cause = not_held_cause(run)
         if cause == "missed":
@@ -275,4 +283,4 @@ def judge(
         f"held {held:.2f} s; rise {run.rise() / 0.0254:.1f} in, "
         f"drift {drift[0]:.0f} mm / {drift[1]:.0f} deg, fingers {seen[:2]}"
     )
-    return verdicts.outcome(False, cause, detail, **measured)
+    return verdicts.outcome(False, cause, detail, held, drift, seen, force, perceived)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -209,7 +210,7 @@ class _Centred:
     """Vision's sighting with its centre moved to where the wrist sonar found the object
     (the robot's believed frame); directions and faces are vision's."""
 
-    sighting: object
+    sighting: Any
     center: tuple[float, float]
 
     def direction(self, theta_deg: float) -> np.ndarray:

@@ -97,7 +97,9 @@ def obstacle_of(sighting) -> tuple[float, float, float]:
     return (sighting.center[0], sighting.center[1], float(np.max(sighting.support_m)) + CLEARANCE_M)
 
 
-def _path(p0: np.ndarray, p1: np.ndarray, obstacle) -> tuple[float, float, float, bool]:
+def _path(
+    p0: np.ndarray, p1: np.ndarray, obstacle
+) -> tuple[float, float | None, float | None, bool]:
     """Length (m), start and end headings (rad) of the shortest path avoiding the disc."""
     seg = p1 - p0
     length = float(np.hypot(*seg))

@@ -156,9 +156,9 @@ def test_slid_poses_get_the_measured_distance(box_world, seed):
                 *robot.arm_qpos[1:4],
                 *(float(x) for x in d.qpos[robot.finger_qposadr]),
             )
-            before = dict(robot.clearance._measured)
+            known = robot.clearance.has_measured(shape)
             got = robot.clearance.distance(d, POSE_MARGIN_M, shape, base)
-            skipped += before.get(shape) is not None
+            skipped += known
             want = fresh.distance(d, POSE_MARGIN_M)
             assert got == want, (line, s)
             answers.append(want)
