@@ -53,7 +53,7 @@ from hero_sim.envs.agents import (
     GymProbe,
     LearnerAgent,
     RandomAgent,
-    _Tracker,
+    EpisodeTracker,
     run_training,
     test_options,
     training_options,
@@ -179,7 +179,7 @@ def replay(scenario, seed: int) -> dict:
     )
     first = 0
     for options in test_options(scenario, seed):
-        probe = GymProbe(_Tracker(env.unwrapped, None, options))
+        probe = GymProbe(EpisodeTracker(env.unwrapped, None, options))
         rec = run_object(agent.learner, probe, index=1)
         probe.finish()
         first += not rec.error

@@ -47,7 +47,7 @@ class Episode:
     record: ObjectRecord | None = None
 
 
-class _Tracker:
+class EpisodeTracker:
     """Steps an env and keeps the episode's running figures."""
 
     def __init__(self, env, seed, options):
@@ -83,7 +83,7 @@ class RandomAgent:
         self.rng = np.random.default_rng(seed)
 
     def run_episode(self, env, seed=None, options=None) -> Episode:
-        t = _Tracker(env, seed, options)
+        t = EpisodeTracker(env, seed, options)
         while not t.over:
             allowed = np.flatnonzero(t.info["action_mask"])
             t.step(int(self.rng.choice(allowed)))
@@ -94,7 +94,7 @@ class GymProbe:
     """A :class:`cslearn.probe.Probe` over a running episode: ``cost`` reads the env's
     ``info["costs"]``, ``measure`` and ``attempt`` are env steps."""
 
-    def __init__(self, tracker: _Tracker):
+    def __init__(self, tracker: EpisodeTracker):
         self.t = tracker
         env = tracker.env.unwrapped
         self._features = env.features
@@ -161,7 +161,7 @@ class LearnerAgent:
         self.episodes = 0
 
     def run_episode(self, env, seed=None, options=None) -> Episode:
-        t = _Tracker(env, seed, options)
+        t = EpisodeTracker(env, seed, options)
         self.episodes += 1
         probe = GymProbe(t)
         rec = run_object(self.learner, probe, index=self.episodes)
@@ -212,7 +212,7 @@ def run_training(agent: LearnerAgent, env, options, window: int, max_objects: in
         if probes:
             probes[-1].finish()
         agent.episodes += 1
-        probes.append(GymProbe(_Tracker(env, None, options(i))))
+        probes.append(GymProbe(EpisodeTracker(env, None, options(i))))
         return probes[-1]
 
     result = run_sequence(agent.learner, probe, window=window, max_objects=max_objects)
