@@ -50,10 +50,10 @@ import numpy as np
 from cslearn.framework import run_object
 from hero_sim.envs import ENV_ID
 from hero_sim.envs.agents import (
+    EpisodeTracker,
     GymProbe,
     LearnerAgent,
     RandomAgent,
-    EpisodeTracker,
     run_training,
     test_options,
     training_options,
