@@ -29,6 +29,7 @@ import importlib
 from importlib.metadata import PackageNotFoundError, version
 from typing import Any
 
+from . import startup  # noqa: F401  (first: pins numpy's and OpenBLAS's kernels before numpy loads)
 from .errors import CSHeroError, OutputError, ScenarioError, SimulationError
 from .results import LearnerSummary, ScenarioResult
 from .scenarios import RunOptions, load_scenario, run_scenario
