@@ -1,10 +1,13 @@
 """Scenario files: shipped ones parse; every kind of mistake names file, key and choices."""
 
+import dataclasses
+
 import pytest
 
 from hero_sim.errors import ScenarioError
+from hero_sim.results import ScenarioResult
+from hero_sim.scenarios import RunOptions, load_scenario, register_kind, registry, run_scenario
 from hero_sim.scenarios import base as sc
-from hero_sim.scenarios import load_scenario, register_kind, registry
 
 
 def write(tmp_path, text, name="s.toml"):
@@ -96,16 +99,47 @@ def test_unknown_scenario_name_lists_the_shipped_ones():
         load_scenario("no_such_scenario")
 
 
-def test_another_module_can_register_a_kind(tmp_path, monkeypatch):
-    monkeypatch.setattr(registry, "_EXTRA_PARSERS", {})
+def test_another_module_can_register_a_kind_that_loads_and_runs(tmp_path, monkeypatch):
+    monkeypatch.setattr(registry, "_REGISTERED", {})
 
-    def parse_toy(t, name):
-        common = sc.read_common(t, name, "toy", window=3, max_objects=5)
-        t.finish()
-        return common
+    @dataclasses.dataclass(frozen=True)
+    class ToyScenario(sc.Common):
+        pass
 
-    register_kind("toy", parse_toy)
-    got = load_scenario(write(tmp_path, 'kind = "toy"\nseed = 4\n', "mine.toml"))
-    assert (
-        got["kind"] == "toy" and got["seed"] == 4 and got["window"] == 3 and got["name"] == "mine"
-    )
+    class Toy:
+        KIND = "toy"
+
+        def parse(self, t, name):
+            common = sc.read_common(t, name, "toy", window=3, max_objects=5)
+            t.finish()
+            return ToyScenario(**common)
+
+        def run(self, scenario, learners, options):
+            doc = {"kind": "toy", "seed": scenario.seed, "learners": list(learners)}
+            return ScenarioResult(scenario.name, "toy", scenario.seed, doc, "toy ran")
+
+    register_kind("toy", Toy())
+    assert isinstance(Toy(), registry.ScenarioKind) and "toy" in registry.kinds()
+    got = load_scenario(write(tmp_path, 'kind = "toy"\nseed = 4\nlearners = ["id3"]\n', "m.toml"))
+    assert (got.kind, got.seed, got.window, got.name) == ("toy", 4, 3, "m")
+    result = run_scenario(got, RunOptions(seed=7))
+    assert result.text == "toy ran" and result.to_json()["seed"] == 7
+    assert result.to_json()["learners"] == ["id3"]
+
+
+def test_a_kind_registered_with_only_a_parser_is_refused_by_name(monkeypatch):
+    monkeypatch.setattr(registry, "_REGISTERED", {})
+    with pytest.raises(ScenarioError, match="module_or_kind.*needs parse and run"):
+        register_kind("toy", lambda t, name: None)
+
+    class ParserOnly:
+        KIND = "toy"
+
+        def parse(self, t, name):
+            return None
+
+    with pytest.raises(ScenarioError, match="needs run"):
+        register_kind("toy", ParserOnly())
+    with pytest.raises(ScenarioError, match="kind.*must be a printable name"):
+        register_kind("", "hero_sim.scenarios.simple")
+    assert "toy" not in registry.kinds()
