@@ -41,7 +41,7 @@ class EpisodeCosts(gym.Wrapper):
         obs, reward, term, trunc, info = self.env.step(action)
         self._return += float(reward)
         if term or trunc:
-            self.costs.append(float(self.env.unwrapped._spent))
+            self.costs.append(float(self.env.get_wrapper_attr("spent")))
             self.returns.append(self._return)
         return obs, reward, term, trunc, info
 
@@ -87,7 +87,7 @@ def main() -> None:
             if "success" in info and first is None:
                 first = info["success"]
             done = term or trunc
-        spent = float(test.unwrapped._spent)  # seconds on this object, without error costs
+        spent = float(test.get_wrapper_attr("spent"))  # seconds on this object, without error costs
         firsts += bool(first)
         costs.append(spent)
     print(

@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, cast
 
 import gymnasium as gym
 import numpy as np
@@ -47,6 +47,7 @@ from gymnasium import spaces
 
 from cslearn.features import Kind
 from hero_sim.scenarios import load_scenario
+from hero_sim.scenarios.robot import RobotScenario
 from hero_sim.task.classes import GRASP_DISTANCE_IN, GRASP_PROCEDURES, grasp_labels
 from hero_sim.task.probe import RobotProbe
 from hero_sim.task.runner import environment
@@ -88,9 +89,11 @@ class ApproachRecognizeEnv(gym.Env):
         debrief: bool = False,
     ):
         super().__init__()
-        self.scenario = load_scenario(scenario) if isinstance(scenario, str) else scenario
-        if self.scenario.kind != "robot":
-            raise ValueError(f"the env needs a robot scenario, not {self.scenario.kind!r}")
+        loaded = load_scenario(scenario) if isinstance(scenario, str) else scenario
+        if not isinstance(loaded, RobotScenario):
+            kind = getattr(loaded, "kind", type(loaded).__name__)
+            raise ValueError(f"the env needs a robot scenario, not {kind!r}")
+        self.scenario = loaded
         if not (math.isfinite(error_cost) and error_cost >= 0):
             raise ValueError(f"error_cost must be a finite number >= 0, not {error_cost!r}")
         if not (math.isfinite(budget_s) and budget_s > 0):
@@ -119,8 +122,10 @@ class ApproachRecognizeEnv(gym.Env):
                 "spent": spaces.Box(0.0, 1e9, shape=(1,), dtype=np.float32),
             }
         )
-        self.action_space = spaces.Discrete(n_f + n_c + (1 if debrief else 0))
+        self._n_actions = n_f + n_c + (1 if debrief else 0)
+        self.action_space = spaces.Discrete(self._n_actions)
         self.probe: RobotProbe | None = None
+        self._spent = 0.0
 
     def _object_names(self, objects) -> list[str]:
         sc = self.scenario
@@ -153,7 +158,8 @@ class ApproachRecognizeEnv(gym.Env):
         if slug not in self.scenario.objects():
             raise ValueError(f"unknown object {slug!r}")
         starts = self.scenario.start_poses
-        start = tuple(options.get("start") or starts[int(rng.integers(len(starts)))])
+        d, t = options.get("start") or starts[int(rng.integers(len(starts)))]
+        start = (d, t)
         key = options.get("noise_key")
         noise = np.random.default_rng(key if key is not None else int(rng.integers(2**63)))
         # The presentation's stream: where the object lies and how the arm errs, when the
@@ -172,8 +178,8 @@ class ApproachRecognizeEnv(gym.Env):
         if self.probe is None or self._done:
             raise RuntimeError("call reset() before step() (the episode is over)")
         a = int(action)
-        if not 0 <= a < self.action_space.n:
-            raise ValueError(f"action {action!r} outside Discrete({self.action_space.n})")
+        if not 0 <= a < self._n_actions:
+            raise ValueError(f"action {action!r} outside Discrete({self._n_actions})")
         n_f, n_c = len(self.features), len(self.class_labels)
         extra: dict = {}
         terminated = False
@@ -185,7 +191,7 @@ class ApproachRecognizeEnv(gym.Env):
             for name, value in m.values.items():
                 i = self._index[name]
                 self._known[i] = 1
-                self._values[i] = float(value)
+                self._values[i] = float(cast(float, value))  # numbers and booleans
             seconds, reward = float(m.cost), -float(m.cost)
         elif a < n_f + n_c:
             label = self.class_labels[a - n_f]
@@ -228,17 +234,24 @@ class ApproachRecognizeEnv(gym.Env):
 
     def _pose(self) -> tuple[float, float]:
         """Distance (in) and orientation (deg, object frame) of the base, from vision."""
-        p, k = self.probe, self.probe.k
+        p = self._presented
+        k = p.k
         dx, dy = p.pose[0] - k.center[0], p.pose[1] - k.center[1]
         return m_to_in(math.hypot(dx, dy)), (math.degrees(math.atan2(dy, dx)) - k.axis_deg) % 360
 
     def _info(self, **extra) -> dict:
         unknown = self._known == 0
         costs = np.zeros(len(self.feature_names), np.float64)
-        costs[unknown] = self.probe.costs(
-            [n for n, u in zip(self.feature_names, unknown.tolist()) if u]
-        )
-        return {"action_mask": self._mask(), "costs": costs, "object": self.probe.name, **extra}
+        p = self._presented
+        costs[unknown] = p.costs([n for n, u in zip(self.feature_names, unknown.tolist()) if u])
+        return {"action_mask": self._mask(), "costs": costs, "object": p.name, **extra}
+
+    @property
+    def _presented(self) -> RobotProbe:
+        """The object in front of the robot (after ``reset``)."""
+        if self.probe is None:
+            raise RuntimeError("call reset() first: no object is presented")
+        return self.probe
 
     def _mask(self) -> np.ndarray:
         classes = np.zeros_like(self._failed) if self._debriefing else 1 - self._failed
@@ -246,6 +259,12 @@ class ApproachRecognizeEnv(gym.Env):
         if self.debrief:
             parts.append(np.array([1 if self._debriefing else 0], np.int8))
         return np.concatenate(parts).astype(np.int8)
+
+    @property
+    def spent(self) -> float:
+        """Seconds this episode has spent so far: sensing, moving and grasping, without
+        error costs (the observation's ``spent``, at full precision)."""
+        return self._spent
 
     def action_masks(self) -> np.ndarray:
         """The current action mask as booleans (what sb3-contrib's MaskablePPO asks for)."""

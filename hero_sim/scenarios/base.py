@@ -82,8 +82,6 @@ class Table:
     ) -> int:
         """An integer in ``[minimum, maximum]`` (either bound may be None: unbounded)."""
         v = self.get(name, int, default, "an integer")
-        if v is None:
-            return v
         check_range(self, name, v, minimum, maximum)
         return v
 
@@ -97,8 +95,6 @@ class Table:
     ) -> float:
         """A finite number (int or float) in ``[minimum, maximum]``, as a float."""
         v = self.get(name, (int, float), default, what)
-        if v is None:
-            return v
         return finite_number(self, name, v, minimum, maximum, what)
 
     def choice(self, name: str, choices, default: Any = _MISSING) -> str:
@@ -109,8 +105,13 @@ class Table:
             )
         return v
 
-    def table(self, name: str, default: Any = _MISSING) -> Table | None:
-        v = self.get(name, dict, default, "a table")
+    def table(self, name: str) -> Table:
+        """The required sub-table ``name``."""
+        return Table(self.get(name, dict, what="a table"), self.source, self.key(name))
+
+    def optional_table(self, name: str) -> Table | None:
+        """The sub-table ``name``, or None when the key is absent."""
+        v = self.get(name, dict, None, "a table")
         return None if v is None else Table(v, self.source, self.key(name))
 
     def finish(self) -> None:
@@ -243,7 +244,7 @@ def read_common(t: Table, name: str, kind: str, window: int, max_objects: int) -
         raise t.error("learners", f"needs at least one of {', '.join(sorted(LEARNERS))}")
     unique_list(t, "learners", learners, len(LEARNERS))
     params: dict[str, dict] = {}
-    pt = t.table("params", None)
+    pt = t.optional_table("params")
     if pt is not None:
         for ln in list(pt.data):
             if ln not in LEARNERS:

@@ -86,7 +86,6 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
-import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -108,6 +107,7 @@ from hero_sim.sweep import (
     run_sweep,
     sweep_identity_of,
 )
+from hero_sim.task.classes import GRASP_PROCEDURES, grasp_label, grasp_labels
 from hero_sim.task.knowledge import ObjectKnowledge
 from hero_sim.task.runner import (
     PrepareSpec,
@@ -120,36 +120,26 @@ from hero_sim.task.runner import (
 from hero_sim.task.spec import RobotTask
 from hero_sim.task.tree_costs import full_tour_cost
 from hero_sim.task.variation import DEFAULT_OFFSET_IN, FAILURE_EFFECTS, NO_GRAB_MODES, Variation
-from hero_sim.units import m_to_in
 from hero_sim.world.catalog import (
     CATALOG,
-    TABLE8_EXTRA,
-    TEST,
-    TRAINING,
     ObjectSpec,
     get_object,
     object_from_table,
 )
-from hero_sim.world.objects import placed_bounds
 
-from .base import (
-    MAX_LIST,
-    Common,
-    RunOptions,
-    Table,
-    check_work,
-    finite_number,
-    read_common,
+from .base import Common, RunOptions, Table, read_common
+from .robot_keys import (
+    GRASP_COST_POLICIES,
+    MAX_OFFSET_IN,
+    MAX_ORDERS,
+    MAX_TEST_PASSES,
+    check_robot_work,
+    finite,
+    footprint_radius_in,
+    numbers,
+    object_list,
+    placement_yaw,
 )
-
-OBJECT_SETS: dict[str, tuple[str, ...]] = {
-    "train": TRAINING,
-    "train+table8": TRAINING + TABLE8_EXTRA,
-    "test": TEST,
-    "all": TRAINING + TABLE8_EXTRA + TEST,
-}
-GRASP_COST_POLICIES = ("table5", "ignore")
-MAX_OFFSET_IN = 6.0
 
 
 @dataclass(frozen=True)
@@ -217,79 +207,6 @@ class RobotScenario(Common):
         )
 
 
-def _object_list(t: Table, key: str, names: set[str], required: bool) -> tuple[str, ...]:
-    if not t.has(key):
-        if required:
-            raise t.error(
-                key, f"is required: a list of object names or one of {', '.join(OBJECT_SETS)}"
-            )
-        t.read.add(key)
-        return ()
-    value = t.get(key, (str, list), what="a list of object names or a set name")
-    if isinstance(value, str):
-        if value not in OBJECT_SETS:
-            raise t.error(
-                key,
-                f"unknown object set {value!r}; valid choices: "
-                f"{', '.join(OBJECT_SETS)} (or a list of object names)",
-            )
-        return OBJECT_SETS[value]
-    if not value:
-        raise t.error(key, "must name at least one object")
-    if len(value) > MAX_LIST:
-        raise t.error(key, f"has {len(value)} items; at most {MAX_LIST} are allowed")
-    for i, item in enumerate(value):
-        if not isinstance(item, str) or item not in names:
-            raise t.error(
-                f"{key}[{i}]", f"unknown object {item!r}; valid choices: {', '.join(sorted(names))}"
-            )
-    return tuple(value)
-
-
-def _numbers(
-    t: Table, key: str, default: list[float], low: float, high: float
-) -> tuple[float, ...]:
-    values = t.get(key, list, default, "a list of numbers")
-    if not values:
-        raise t.error(key, "must not be empty")
-    if len(values) > MAX_STARTS:
-        raise t.error(key, f"has {len(values)} items; at most {MAX_STARTS} are allowed")
-    out = []
-    for i, v in enumerate(values):
-        out.append(finite_number(t, f"{key}[{i}]", v, low, high))
-    return tuple(out)
-
-
-def _finite(t: Table, key: str, v, low: float, high: float) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise t.error(key, f"must be a number, not {v!r}")
-    if not low <= v <= high:
-        raise t.error(key, f"{v} is outside [{low}, {high}]")
-    return float(v)
-
-
-def placement_yaw(t: Table) -> float | str | tuple[float, ...]:
-    """``placement_yaw``: a number of degrees, a list of them, or "random"."""
-    key = "placement_yaw"
-    what = 'a number of degrees, a list of numbers, or "random"'
-    v = t.get(key, (int, float, str, list), 0.0, what)
-    if isinstance(v, str):
-        if v != "random":
-            raise t.error(key, f"unknown value {v!r}; valid: {what}")
-        return v
-    if isinstance(v, list):
-        if not v:
-            raise t.error(key, "must not be empty")
-        return tuple(_finite(t, f"{key}[{i}]", x, -360.0, 360.0) for i, x in enumerate(v))
-    return _finite(t, key, v, -360.0, 360.0)
-
-
-def _footprint_radius_in(obj: ObjectSpec) -> float:
-    """How far (inches) the object's footprint reaches from its centre."""
-    lo, hi = placed_bounds(obj)
-    return m_to_in(math.hypot(max(-lo[0], hi[0]), max(-lo[1], hi[1])))
-
-
 def parse(t: Table, name: str) -> RobotScenario:
     """Validate a robot scenario table (see the module doc)."""
     common = read_common(t, name, "robot", window=32, max_objects=1000)
@@ -301,17 +218,17 @@ def parse(t: Table, name: str) -> RobotScenario:
             raise t.error(f"objects[{i}].name", f"{obj.slug!r} is defined twice")
         user.append(obj)
     names = set(CATALOG) | {u.slug for u in user}
-    training = _object_list(t, "training", names, required=True)
-    test = _object_list(t, "test", names, required=False)
+    training = object_list(t, "training", names, required=True)
+    test = object_list(t, "test", names, required=False)
     orders = t.integer("orders", 1, minimum=1, maximum=MAX_ORDERS)
-    distances = _numbers(t, "start_distances", [35.0], 0.0, 240.0)
-    orientations = _numbers(t, "start_orientations", [0.0], -360.0, 360.0)
+    distances = numbers(t, "start_distances", [35.0], 0.0, 240.0)
+    orientations = numbers(t, "start_orientations", [0.0], -360.0, 360.0)
     noise = t.get("noise", bool, True)
     grasp_costs = t.choice("grasp_costs", GRASP_COST_POLICIES, "table5")
     yaw = placement_yaw(t)
     offset = None
     if t.has("placement_offset_in"):
-        offset = _finite(
+        offset = finite(
             t, "placement_offset_in", t.get("placement_offset_in", (int, float)), 0.0, MAX_OFFSET_IN
         )
     execution_noise = t.get("execution_noise", bool, False)
@@ -343,7 +260,7 @@ def parse(t: Table, name: str) -> RobotScenario:
         test_passes=passes,
     )
     # A start must lie outside every object (the robot's sonar starts there).
-    reaches = {slug: _footprint_radius_in(obj) for slug, obj in scenario.objects().items()}
+    reaches = {slug: footprint_radius_in(obj) for slug, obj in scenario.objects().items()}
     for slug, reach in sorted(reaches.items(), key=lambda kv: -kv[1]):  # the largest first
         for i, d in enumerate(distances):
             if d <= reach + 1.0:
@@ -356,26 +273,6 @@ def parse(t: Table, name: str) -> RobotScenario:
 
 
 KIND = "robot"
-
-
-# ------------------------------------------------------------------ bounds of the existing keys
-# (docs/scenarios.md, "Bounds"; validation only, kept apart so new keys merge cleanly)
-MAX_ORDERS = 10_000
-MAX_STARTS = 64  # entries of start_distances and of start_orientations
-MAX_TEST_PASSES = 100
-# One object of one robot run on one core, upper estimates. Grasp outcomes (and, with
-# noise off, every measurement) are simulated once per object before the runs; with noise
-# on each measurement casts its rays afresh: quickstart with noise on took 6.8 s for 13
-# objects (0.52 s each) on the shared 2-core machine, with noise off 0.1 s for 20.
-SECONDS_PER_OBJECT = {True: 0.6, False: 0.05}  # by `noise`
-
-
-def check_robot_work(
-    t: Table, common: dict, orders: int, distances, orientations, noise: bool = True
-) -> None:
-    """Refuse a robot scenario whose worst-case work is absurd (see ``check_work``)."""
-    runs = len(common["learners"]) * orders * len(distances) * len(orientations)
-    check_work(t, "orders", runs, common["max_objects"], SECONDS_PER_OBJECT[bool(noise)])
 
 
 # ------------------------------------------------------------------ physics up front
@@ -539,10 +436,7 @@ def run_robot(
 def class_vocabulary() -> list[str]:
     """Every class a robot library may hold: each grasp from each approach, each grasp from
     any approach (``*``), and No-Grab."""
-    from hero_sim.grasping.table5 import GRASPS
-    from hero_sim.task.classes import grasp_label, grasp_labels
-
-    return grasp_labels() + [grasp_label(p, None) for p in GRASPS]
+    return grasp_labels() + [grasp_label(p, None) for p in GRASP_PROCEDURES]
 
 
 def robot_identity(

@@ -86,12 +86,12 @@ def parse(t: Table, name: str) -> SimpleScenario:
             if fname not in by_name:
                 raise vt.error(fname, f"unknown feature; valid choices: {', '.join(by_name)}")
         values = {}
-        for f in features:
-            what = f"a {f.kind.value} value"
-            values[f.name] = vt.get(f.name, _VALUE_TYPES[f.kind], what=what)
-            if f.kind is Kind.NUMERIC:
-                values[f.name] = finite_number(
-                    vt, f.name, values[f.name], -MAX_ABS_VALUE, MAX_ABS_VALUE, what
+        for feat in features:
+            what = f"a {feat.kind.value} value"
+            values[feat.name] = vt.get(feat.name, _VALUE_TYPES[feat.kind], what=what)
+            if feat.kind is Kind.NUMERIC:
+                values[feat.name] = finite_number(
+                    vt, feat.name, values[feat.name], -MAX_ABS_VALUE, MAX_ABS_VALUE, what
                 )
         vt.finish()
         o.finish()

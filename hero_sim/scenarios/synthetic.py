@@ -25,6 +25,7 @@ from cslearn.domains.synthetic import (
     parse_concept,
 )
 from cslearn.features import Feature, Kind
+from cslearn.probe import Probe
 from cslearn.runs import RunResult, run_sequence
 from hero_sim import results as res
 from hero_sim.reports import tables
@@ -165,9 +166,13 @@ def _synthetic_runs(
         optimal.append(domain.optimal_cost())
         for name in learners:
             objects = np.random.default_rng([seed, *cell_key, r, 1])
+
+            def probe(i: int, rng=objects, d=domain) -> Probe:
+                return d.probe(rng, name=f"object-{i + 1}")
+
             result = run_sequence(
                 make_learner_for(scenario, name, domain.features),
-                lambda i, rng=objects, d=domain: d.probe(rng, name=f"object-{i + 1}"),
+                probe,
                 window=scenario.window,
                 max_objects=scenario.max_objects,
             )
@@ -274,84 +279,117 @@ def run_grid_or_domain(
     :mod:`hero_sim.sweep.executors`), the grid's cells are the runs of a sweep:
     parallel, streamed to ``jsonl_path`` and resumable; ``on_run`` is then not called.
     """
-    concept = parse_concept(scenario.concept)
     start = time.perf_counter()
     if scenario.is_grid and executor is not None:
-        specs = [
-            CellSpec(
-                key=f"cell-{irr}-{cond}",
-                scenario=scenario,
-                learners=tuple(learners),
-                seed=seed,
-                irrelevant=irr,
-                cost_condition=cond,
-            )
-            for irr in scenario.irrelevant
-            for cond in scenario.cost_conditions
-        ]
-        cells = run_sweep(
-            specs,
-            synthetic_cell,
-            executor,
-            jsonl_path,
-            resume=resume,
-            progress=show_progress,
-            sweep=synthetic_identity(scenario, learners, seed),
-        )
-        doc = res.document(
-            scenario.name, "synthetic", seed, {}, cells, statements=synthetic_statements(cells)
-        )
-        return doc, time.perf_counter() - start
-    if scenario.is_grid:
-        cells = []
-        counter = [
-            0,
-            len(scenario.irrelevant)
-            * len(scenario.cost_conditions)
-            * scenario.runs
-            * len(learners),
-        ]
-        for irr in scenario.irrelevant:
-            for cond in scenario.cost_conditions:
-                runs, optimal = _synthetic_runs(
-                    scenario,
-                    learners,
-                    lambda rng, irr=irr, cond=cond: grid_domain(concept, irr, cond, rng),
-                    (irr, cond),
-                    seed,
-                    progress,
-                    counter,
-                    on_run,
-                )
-                cells.append(
-                    {
-                        "irrelevant": irr,
-                        "cost_condition": cond,
-                        "optimal_cost": optimal,
-                        "learners": {
-                            n: res.learner_block(runs[n], with_trace=False) for n in learners
-                        },
-                    }
-                )
-        doc = res.document(
-            scenario.name, "synthetic", seed, {}, cells, statements=synthetic_statements(cells)
-        )
+        doc = _grid_sweep(scenario, learners, seed, executor, jsonl_path, resume, show_progress)
+    elif scenario.is_grid:
+        doc = _grid_here(scenario, learners, seed, progress, on_run)
     else:
-        features = [Feature(name=n, kind=Kind.BOOLEAN, cost=c) for n, c in scenario.costs.items()]
-        counter = [0, scenario.runs * len(learners)]
-        runs, optimal = _synthetic_runs(
-            scenario,
-            learners,
-            lambda rng: SyntheticDomain(concept, features),
-            (),
-            seed,
-            progress,
-            counter,
-            on_run,
-        )
-        blocks = {n: res.learner_block(runs[n]) for n in learners}
-        doc = res.document(scenario.name, "synthetic", seed, blocks, optimal_cost=optimal)
+        doc = _domain_here(scenario, learners, seed, progress, on_run)
     return doc, time.perf_counter() - start
+
+
+def _grid_sweep(
+    scenario: SyntheticScenario,
+    learners: Sequence[str],
+    seed: int,
+    executor,
+    jsonl_path,
+    resume: bool,
+    show_progress: bool,
+) -> dict:
+    """The grid's cells as the runs of a sweep on ``executor``."""
+    specs = [
+        CellSpec(
+            key=f"cell-{irr}-{cond}",
+            scenario=scenario,
+            learners=tuple(learners),
+            seed=seed,
+            irrelevant=irr,
+            cost_condition=cond,
+        )
+        for irr in scenario.irrelevant
+        for cond in scenario.cost_conditions
+    ]
+    cells = run_sweep(
+        specs,
+        synthetic_cell,
+        executor,
+        jsonl_path,
+        resume=resume,
+        progress=show_progress,
+        sweep=synthetic_identity(scenario, learners, seed),
+    )
+    return res.document(
+        scenario.name, "synthetic", seed, {}, cells, statements=synthetic_statements(cells)
+    )
+
+
+def _grid_here(
+    scenario: SyntheticScenario,
+    learners: Sequence[str],
+    seed: int,
+    progress: Progress | None,
+    on_run,
+) -> dict:
+    """The grid's cells, one after another in this process."""
+    concept = parse_concept(scenario.concept)
+    cells = []
+    counter = [
+        0,
+        len(scenario.irrelevant) * len(scenario.cost_conditions) * scenario.runs * len(learners),
+    ]
+    for irr in scenario.irrelevant:
+        for cond in scenario.cost_conditions:
+            runs, optimal = _synthetic_runs(
+                scenario,
+                learners,
+                lambda rng, irr=irr, cond=cond: grid_domain(concept, irr, cond, rng),
+                (irr, cond),
+                seed,
+                progress,
+                counter,
+                on_run,
+            )
+            cells.append(
+                {
+                    "irrelevant": irr,
+                    "cost_condition": cond,
+                    "optimal_cost": optimal,
+                    "learners": {
+                        n: res.learner_block(runs[n], with_trace=False) for n in learners
+                    },
+                }
+            )
+    return res.document(
+        scenario.name, "synthetic", seed, {}, cells, statements=synthetic_statements(cells)
+    )
+
+
+def _domain_here(
+    scenario: SyntheticScenario,
+    learners: Sequence[str],
+    seed: int,
+    progress: Progress | None,
+    on_run,
+) -> dict:
+    """One domain with the scenario's fixed costs, in this process."""
+    concept = parse_concept(scenario.concept)
+    costs = scenario.costs or {}
+    features = [Feature(name=n, kind=Kind.BOOLEAN, cost=c) for n, c in costs.items()]
+    counter = [0, scenario.runs * len(learners)]
+    runs, optimal = _synthetic_runs(
+        scenario,
+        learners,
+        lambda rng: SyntheticDomain(concept, features),
+        (),
+        seed,
+        progress,
+        counter,
+        on_run,
+    )
+    blocks = {n: res.learner_block(runs[n]) for n in learners}
+    return res.document(scenario.name, "synthetic", seed, blocks, optimal_cost=optimal)
 
 
 def stderr_progress() -> Progress | None:

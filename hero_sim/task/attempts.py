@@ -62,7 +62,7 @@ class Presentation(Protocol):
     values: dict
     lost: bool
     round_seen: bool
-    stream: Sequence[int] | None
+    stream: tuple[int, ...] | None
 
     def relocate(self, state: WorldState) -> None: ...
 

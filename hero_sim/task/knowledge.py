@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -133,7 +134,11 @@ class Executed:
 def state_json(state: WorldState) -> dict:
     """A state for a trace: placement in inches and degrees, the pose if physics moved it."""
     x, y, yaw = state.placement
-    out = {"x_in": round(m_to_in(x), 3), "y_in": round(m_to_in(y), 3), "yaw_deg": round(yaw, 2)}
+    out: dict[str, Any] = {
+        "x_in": round(m_to_in(x), 3),
+        "y_in": round(m_to_in(y), 3),
+        "yaw_deg": round(yaw, 2),
+    }
     if state.qpos is not None:
         out["moved_to"] = [round(v, 5) for v in state.qpos]
     return out

@@ -43,10 +43,10 @@ from typing import Any
 
 import numpy as np
 
-from cslearn.framework import run_object
+from cslearn.framework import Learner, ObjectRecord, run_object
 from cslearn.learners import make_learner
 from cslearn.library import Library
-from cslearn.runs import run_sequence
+from cslearn.runs import RunResult, run_sequence
 from cslearn.tree import build_tree
 from hero_sim import events as ev
 from hero_sim.results import jsonable, trace
@@ -104,7 +104,7 @@ def plan_runs(
     knowledge: Mapping[str, ObjectKnowledge] | None = None,
 ) -> list[RunSpec]:
     """Every run of the scenario; the first run of each learner keeps its trace."""
-    specs = []
+    specs: list[RunSpec] = []
     for name in learners:
         first = True
         for o in range(task.orders):
@@ -208,10 +208,7 @@ def run_one(
     t0 = time.perf_counter()
     obs = observer
     env = environment(sc, knowledge={k: v for k, v in spec.knowledge.items()}, observer=obs)
-    learner = make_learner(spec.learner, env.features, **learner_params(sc, spec.learner))
-    if spec.library_in:
-        for example in Library.load(spec.library_in, env.features).examples:
-            learner.library.add(example)
+    learner = _learner(spec, env)
     order = object_order(sc, spec.seed, spec.order_index)
     probes: dict[int, RobotProbe] = {}
     if obs is not None:
@@ -236,30 +233,12 @@ def run_one(
         if on_object is not None:
             on_object()
         if obs is not None:
-            obs(
-                ev.ObjectFinished(
-                    index=rec.index - 1,
-                    slug=rec.name,
-                    sim_time=env.clock,
-                    correct=not rec.error,
-                    cost=rec.cost,
-                    cumulative_errors=errors,
-                    library_size=rec.library_size,
-                )
-            )
+            obs(_object_finished(env, rec, rec.index - 1, errors))
 
     result = run_sequence(
         learner, probe, window=sc.window, max_objects=sc.max_objects, on_object=finished
     )
-    out: dict = {
-        "key": spec.key,
-        "learner": spec.learner,
-        "order": spec.order_index,
-        "start": list(spec.start),
-        "metrics": result.metrics(),
-        "objects": len(result.records),
-        "prefix": result.prefix,
-    }
+    out = _run_json(spec, result)
     if spec.with_trace:
         out["trace"] = _robot_trace(result.records, probes)
         out["learned"] = _learned(env, learner, order[0], spec.start)
@@ -285,6 +264,43 @@ def run_one(
     out["wall_seconds"] = time.perf_counter() - t0
     out["timing"] = dict(env.timing)
     return out
+
+
+def _run_json(spec: RunSpec, result: RunResult) -> dict[str, Any]:
+    """The run's identity and its training figures."""
+    return {
+        "key": spec.key,
+        "learner": spec.learner,
+        "order": spec.order_index,
+        "start": list(spec.start),
+        "metrics": result.metrics(),
+        "objects": len(result.records),
+        "prefix": result.prefix,
+    }
+
+
+def _learner(spec: RunSpec, env: RobotEnvironment) -> Learner:
+    """The run's learner, with the robot's parameters, from the library it starts with."""
+    learner = make_learner(spec.learner, env.features, **learner_params(spec.task, spec.learner))
+    if spec.library_in:
+        for example in Library.load(spec.library_in, env.features).examples:
+            learner.library.add(example)
+    return learner
+
+
+def _object_finished(
+    env: RobotEnvironment, rec: ObjectRecord, index: int, errors: int
+) -> ev.ObjectFinished:
+    """The event of an object done (``index`` on the run's object timeline)."""
+    return ev.ObjectFinished(
+        index=index,
+        slug=rec.name,
+        sim_time=env.clock,
+        correct=not rec.error,
+        cost=rec.cost,
+        cumulative_errors=errors,
+        library_size=rec.library_size,
+    )
 
 
 def _tree_snapshot(
@@ -320,6 +336,7 @@ def _learned(env: RobotEnvironment, learner, slug: str, start) -> str:
 
 
 def _announce_run(obs, env: RobotEnvironment, spec: RunSpec, order: list[str]) -> None:
+    assert env.frames is not None  # an observed run draws frames
     world = env.world(order[0])
     ids = env.frames.ids(world)
     obs(
@@ -362,11 +379,12 @@ def _announce_object(obs, env: RobotEnvironment, learner, p: RobotProbe, i: int)
                     room.y0 - half,
                     room.y0 + (ny - 1) * room.pitch + half,
                 ),
-                center=tuple(s.center),
+                center=(float(s.center[0]), float(s.center[1])),
                 axis_deg=float(s.axis_deg),
             )
         )
     world.robot.set_base_pose(*p.pose)
+    assert env.frames is not None  # an observed run draws frames
     env.frames.frame(world, env.clock)
     n = len(learner.library)
     obs(
@@ -394,7 +412,8 @@ def _test_phase(
     slugs = spec.task.test
     passes = []
     for n_pass in range(spec.task.test_passes):
-        objects, first, overall, costs = [], 0, 0, []
+        objects: list[dict[str, Any]] = []
+        first, overall, costs = 0, 0, []
         for j, slug in enumerate(slugs):
             # The first pass keeps the seeds it always had; later ones add the pass.
             rng = np.random.default_rng(
@@ -408,17 +427,7 @@ def _test_phase(
             rec = run_object(learner, p, index=j + 1)
             if obs is not None:
                 errors += rec.error
-                obs(
-                    ev.ObjectFinished(
-                        index=index,
-                        slug=slug,
-                        sim_time=env.clock,
-                        correct=not rec.error,
-                        cost=rec.cost,
-                        cumulative_errors=errors,
-                        library_size=rec.library_size,
-                    )
-                )
+                obs(_object_finished(env, rec, index, errors))
             ok_first = not rec.error
             ok_any = rec.correct is not None
             first += ok_first

@@ -64,7 +64,7 @@ def compare_trees(spec, env: RobotEnvironment, learner) -> dict:
     orders = [list(rng.permutation(names)) for _ in range(TREE_ORDERS)]
     out: dict = {}
     for which, lib in (("library", learner.library), ("complete", complete)):
-        res = {
+        cost = {
             measure: mean_tree_cost(
                 env,
                 lib,
@@ -76,8 +76,8 @@ def compare_trees(spec, env: RobotEnvironment, learner) -> dict:
             )
             for measure in ("i2/c", "i")
         }
-        res["reduction"] = (1.0 - res["i2/c"] / res["i"]) if res["i"] else None
-        out[which] = res
+        reduction = (1.0 - cost["i2/c"] / cost["i"]) if cost["i"] else None
+        out[which] = {**cost, "reduction": reduction}
     return out
 
 

@@ -49,6 +49,7 @@ def snapshot(
             nodes.append({"id": nid, "label": str(n.label), "kind": "leaf"})
             lines.append("  " * depth + f"{branch}=> {n.label}")
             return nid
+        assert n.feature is not None  # a test node names its feature
         pos = parse_position(n.feature)
         move = move_seconds(where, pos)
         nodes.append({"id": nid, "label": n.feature, "kind": "test"})
@@ -64,7 +65,7 @@ def snapshot(
         if n.unknown is not None:
             children.append(("other", n.unknown))
         for label, child in children:
-            if not child.is_leaf:  # figure 12: a branch is a motion command with its cost
+            if child.feature is not None:  # figure 12: a branch is a motion with its cost
                 label += f" ({move_seconds(pos, parse_position(child.feature)):.0f} s)"
             cid = walk(child, pos, depth + 1, f"{label}: ")
             edges.append({"source": nid, "target": cid, "label": label})

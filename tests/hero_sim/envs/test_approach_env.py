@@ -66,6 +66,7 @@ def test_mask_cost_and_reward_follow_the_card(env):
     cost = info["costs"][height]
     obs, reward, term, trunc, info = env.step(height)
     assert reward == pytest.approx(-cost) and obs["spent"][0] == pytest.approx(cost)
+    assert base.spent == -reward  # the public figure, at full precision
     revealed = {base.feature_names[i] for i in np.flatnonzero(obs["known"])}
     assert {"Height@6in,0deg", "Depth@6in,0deg", "Top-Hole?@6in,0deg"} <= revealed
     assert not info["action_mask"][height] and info["costs"][height] == 0

@@ -1,0 +1,113 @@
+"""The keys of a robot scenario: their validation and documented bounds.
+
+See :mod:`hero_sim.scenarios.robot` for what each key means; ``docs/scenarios.md``
+("Bounds") lists the bounds.
+"""
+
+from __future__ import annotations
+
+import math
+
+from hero_sim.units import m_to_in
+from hero_sim.world.catalog import TABLE8_EXTRA, TEST, TRAINING, ObjectSpec
+from hero_sim.world.objects import placed_bounds
+
+from .base import MAX_LIST, Table, check_work, finite_number
+
+OBJECT_SETS: dict[str, tuple[str, ...]] = {
+    "train": TRAINING,
+    "train+table8": TRAINING + TABLE8_EXTRA,
+    "test": TEST,
+    "all": TRAINING + TABLE8_EXTRA + TEST,
+}
+GRASP_COST_POLICIES = ("table5", "ignore")
+MAX_OFFSET_IN = 6.0
+
+# ------------------------------------------------------------------ bounds of the existing keys
+MAX_ORDERS = 10_000
+MAX_STARTS = 64  # entries of start_distances and of start_orientations
+MAX_TEST_PASSES = 100
+# One object of one robot run on one core, upper estimates. Grasp outcomes (and, with
+# noise off, every measurement) are simulated once per object before the runs; with noise
+# on each measurement casts its rays afresh: quickstart with noise on took 6.8 s for 13
+# objects (0.52 s each) on the shared 2-core machine, with noise off 0.1 s for 20.
+SECONDS_PER_OBJECT = {True: 0.6, False: 0.05}  # by `noise`
+
+
+def check_robot_work(
+    t: Table, common: dict, orders: int, distances, orientations, noise: bool = True
+) -> None:
+    """Refuse a robot scenario whose worst-case work is absurd (see ``check_work``)."""
+    runs = len(common["learners"]) * orders * len(distances) * len(orientations)
+    check_work(t, "orders", runs, common["max_objects"], SECONDS_PER_OBJECT[bool(noise)])
+
+
+def object_list(t: Table, key: str, names: set[str], required: bool) -> tuple[str, ...]:
+    if not t.has(key):
+        if required:
+            raise t.error(
+                key, f"is required: a list of object names or one of {', '.join(OBJECT_SETS)}"
+            )
+        t.read.add(key)
+        return ()
+    value = t.get(key, (str, list), what="a list of object names or a set name")
+    if isinstance(value, str):
+        if value not in OBJECT_SETS:
+            raise t.error(
+                key,
+                f"unknown object set {value!r}; valid choices: "
+                f"{', '.join(OBJECT_SETS)} (or a list of object names)",
+            )
+        return OBJECT_SETS[value]
+    if not value:
+        raise t.error(key, "must name at least one object")
+    if len(value) > MAX_LIST:
+        raise t.error(key, f"has {len(value)} items; at most {MAX_LIST} are allowed")
+    for i, item in enumerate(value):
+        if not isinstance(item, str) or item not in names:
+            raise t.error(
+                f"{key}[{i}]", f"unknown object {item!r}; valid choices: {', '.join(sorted(names))}"
+            )
+    return tuple(value)
+
+
+def numbers(t: Table, key: str, default: list[float], low: float, high: float) -> tuple[float, ...]:
+    values = t.get(key, list, default, "a list of numbers")
+    if not values:
+        raise t.error(key, "must not be empty")
+    if len(values) > MAX_STARTS:
+        raise t.error(key, f"has {len(values)} items; at most {MAX_STARTS} are allowed")
+    out = []
+    for i, v in enumerate(values):
+        out.append(finite_number(t, f"{key}[{i}]", v, low, high))
+    return tuple(out)
+
+
+def finite(t: Table, key: str, v, low: float, high: float) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise t.error(key, f"must be a number, not {v!r}")
+    if not low <= v <= high:
+        raise t.error(key, f"{v} is outside [{low}, {high}]")
+    return float(v)
+
+
+def placement_yaw(t: Table) -> float | str | tuple[float, ...]:
+    """``placement_yaw``: a number of degrees, a list of them, or "random"."""
+    key = "placement_yaw"
+    what = 'a number of degrees, a list of numbers, or "random"'
+    v = t.get(key, (int, float, str, list), 0.0, what)
+    if isinstance(v, str):
+        if v != "random":
+            raise t.error(key, f"unknown value {v!r}; valid: {what}")
+        return v
+    if isinstance(v, list):
+        if not v:
+            raise t.error(key, "must not be empty")
+        return tuple(finite(t, f"{key}[{i}]", x, -360.0, 360.0) for i, x in enumerate(v))
+    return finite(t, key, v, -360.0, 360.0)
+
+
+def footprint_radius_in(obj: ObjectSpec) -> float:
+    """How far (inches) the object's footprint reaches from its centre."""
+    lo, hi = placed_bounds(obj)
+    return m_to_in(math.hypot(max(-lo[0], hi[0]), max(-lo[1], hi[1])))
