@@ -35,6 +35,10 @@ FINE_MARGIN = 0.01
 RAISED_Z = in_to_m(0.1)
 #: Blobs within this distance (m) of the robot's base position are the robot.
 ROBOT_SEARCH = 0.1
+#: In the room image, blobs within this distance (m) of the object's largest blob are
+#: the object too: two room pixels, so a 1 in rod or a thin rim the coarse rays meet
+#: only here and there stays one object.
+OBJECT_GAP = 2 * ROOM_PIXEL
 #: Geom groups the camera sees: static world (0), object meshes (1), robot visuals (2).
 CAMERA_GROUPS = np.array([1, 1, 1, 0, 0, 0], dtype=np.uint8)
 #: The fixed scenery of the empty laboratory (its background image).
@@ -324,10 +328,16 @@ def take_image(model, data, center_xy, half: float, pitch: float, rng=None) -> I
     return segmented_image(model, data, grid, pitch, background, seen)
 
 
-def segmented_image(model, data, grid, pitch: float, background, seen) -> Image:
+def segmented_image(model, data, grid, pitch: float, background, seen, robot_room=None) -> Image:
     """The labelled depth image of the ``n`` x ``n`` pixels from ``grid = (x0, y0, n)``,
     from what the camera read (:func:`pixels_seen`), raised pixels judged against
-    ``background``'s heights."""
+    ``background``'s heights.
+
+    Without ``robot_room`` (a room image), the object is the largest blob that is not the
+    robot and every blob within ``OBJECT_GAP`` of it; with it (a close-up window), the
+    object is every raised pixel that is not the robot's, the robot's being the blobs
+    near the base or near the room image's robot pixels.
+    """
     x0, y0, n = grid
     heights, hit_xy, valid = seen
     raised = (valid & (heights > background + RAISED_Z)).reshape(n, n)
@@ -340,34 +350,62 @@ def segmented_image(model, data, grid, pitch: float, background, seen) -> Image:
         hit_xy.reshape(n, n, 2),
         valid.reshape(n, n),
     )
-    return replace(image, labels=segment(raised, image, robot_pose(model, data)))
+    return replace(image, labels=segment(raised, image, robot_pose(model, data), robot_room))
 
 
-def segment(raised: np.ndarray, image: Image, robot) -> np.ndarray:
-    """Labels of the raised pixels: the robot's blob(s), then the largest other blob.
+def segment(raised: np.ndarray, image: Image, robot, robot_room: Image | None = None) -> np.ndarray:
+    """Labels of the raised pixels: the robot's blob(s), then the object's.
 
     Args:
         raised: (ny, nx) bool, pixels above the empty laboratory.
         image: the image (for pixel positions).
         robot: ``(x, y, yaw)`` of the robot base, or None when there is no robot.
+        robot_room: the room image whose robot pixels mark the robot's blobs here too;
+            None: ``image`` is the room image, and its object is the largest other blob
+            with the blobs near it (a thin or slender object seen at the room's pitch
+            falls apart into several).
     """
     blobs, count = ndimage.label(raised, structure=np.ones((3, 3), bool))
     if count == 0:
         return np.zeros(raised.shape, np.uint8)
-    robot_blobs = set()
+    robot_blobs = np.zeros(count + 1, bool)
+    xy = image.hit_xy[raised]
     if robot is not None:
-        xy = image.hit_xy[raised]
         near = np.hypot(xy[:, 0] - robot[0], xy[:, 1] - robot[1]) <= ROBOT_SEARCH
-        robot_blobs = set(np.unique(blobs[raised][near]).tolist())
+        robot_blobs[blobs[raised][near]] = True
+    if robot_room is not None:
+        robot_blobs[blobs[raised][near_robot_pixels(robot_room, xy)]] = True
+    robot_blobs[0] = False
+    label_of = np.zeros(count + 1, np.uint8)  # each blob's label, looked up at once
+    label_of[robot_blobs] = ROBOT
+    others = raised & ~robot_blobs[blobs]
+    if robot_room is not None:
+        return np.where(others, OBJECT, label_of[blobs]).astype(np.uint8)
     sizes = np.bincount(blobs.ravel(), minlength=count + 1)
     sizes[0] = 0
-    label_of = np.zeros(count + 1, np.uint8)  # each blob's label, looked up at once
-    for b in robot_blobs:
-        label_of[b] = ROBOT
-        sizes[b] = 0
+    sizes[robot_blobs] = 0
     if sizes.max() > 0:
-        label_of[int(np.argmax(sizes))] = OBJECT
+        # The object's region: the largest blob grown by the gap, and what it reaches.
+        reach = int(math.ceil(OBJECT_GAP / image.pitch))
+        grown = ndimage.binary_dilation(others, np.ones((3, 3), bool), iterations=reach)
+        parts = ndimage.label(grown, structure=np.ones((3, 3), bool))[0]
+        largest = blobs == int(np.argmax(sizes))
+        region = parts == parts[largest][0]
+        label_of_px = label_of[blobs]
+        label_of_px[others & region] = OBJECT
+        return label_of_px
     return label_of[blobs]
+
+
+def near_robot_pixels(room: Image, xy: np.ndarray) -> np.ndarray:
+    """Which points ``xy`` (n, 2) lie within one room pixel of a robot pixel of ``room``."""
+    robot = ndimage.binary_dilation(room.labels == ROBOT, np.ones((3, 3), bool))
+    ij = np.rint((xy - (room.x0, room.y0)) / room.pitch).astype(int)
+    ny, nx = robot.shape
+    ok = (ij[:, 0] >= 0) & (ij[:, 0] < nx) & (ij[:, 1] >= 0) & (ij[:, 1] < ny)
+    out = np.zeros(len(xy), bool)
+    out[ok] = robot[ij[ok, 1], ij[ok, 0]]
+    return out
 
 
 def robot_pose(model, data) -> tuple[float, float, float] | None:

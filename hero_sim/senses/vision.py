@@ -172,6 +172,15 @@ class Sighting:
             faces[t] = face
         return face
 
+    def footprint_center(self) -> np.ndarray:
+        """World (x, y) of the centre of the rectangle the silhouette spans along the
+        frame's axes (the centroid, :attr:`center`, differs for a tapered outline)."""
+        c = np.asarray(self.center, float)
+        for theta in (0.0, 90.0):
+            shift = (self.near_face(theta) - self.near_face(theta + 180.0)) / 2
+            c = c + shift * self.direction(theta)
+        return c
+
     def world_point(self, theta_deg: float, distance_m: float) -> np.ndarray:
         """World (x, y) of the point ``distance_m`` beyond the near face along theta."""
         r = self.near_face(theta_deg) + distance_m
