@@ -14,9 +14,15 @@ Example (section 2.1.1's first object, with a table-driven probe)::
     'Ball-Can-Grasp'
 """
 
-from .errors import CSLearnError, InvalidValueError, LibraryFileError, UnknownNameError
+from .errors import (
+    CSLearnError,
+    InvalidTypeError,
+    InvalidValueError,
+    LibraryFileError,
+    UnknownNameError,
+)
 from .features import Feature, Kind, Value
-from .framework import Learner, ObjectRecord, run_object
+from .framework import Learner, Notes, ObjectRecord, ObjectState, run_object
 from .learners import CSIBL, CSID3, IBL, ID3, LEARNERS, make_learner
 from .library import Example, Library
 from .measures import MEASURES, choose, get_measure, information, norton, nunez, tan
@@ -31,6 +37,8 @@ __all__ = [
     "LEARNERS",
     "make_learner",
     "Learner",
+    "ObjectState",
+    "Notes",
     "Feature",
     "Kind",
     "Value",
@@ -55,4 +63,5 @@ __all__ = [
     "UnknownNameError",
     "LibraryFileError",
     "InvalidValueError",
+    "InvalidTypeError",
 ]

@@ -11,7 +11,13 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-__all__ = ["CSLearnError", "UnknownNameError", "LibraryFileError", "InvalidValueError"]
+__all__ = [
+    "CSLearnError",
+    "UnknownNameError",
+    "LibraryFileError",
+    "InvalidValueError",
+    "InvalidTypeError",
+]
 
 
 class CSLearnError(Exception):
@@ -39,4 +45,11 @@ class LibraryFileError(CSLearnError):
 
 
 class InvalidValueError(CSLearnError, ValueError):
-    """A parameter value out of its range (a negative cost, a NaN tolerance, ...)."""
+    """A parameter value out of its range or not one of its choices (a negative cost, a
+    NaN tolerance, an ``identification`` that is neither ``"path"`` nor ``"distance"``)."""
+
+
+class InvalidTypeError(InvalidValueError, TypeError):
+    """An argument of the wrong type (a string where a number belongs, a name that is not
+    a string, a plain string where a :class:`~cslearn.features.Kind` belongs, ...). It is
+    an :class:`InvalidValueError` too, so one ``except`` catches every bad argument."""

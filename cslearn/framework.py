@@ -20,13 +20,15 @@ An object counts one error when its *first* prediction was wrong or absent.
 
 from __future__ import annotations
 
+import inspect
 from abc import ABC, abstractmethod
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
+from typing import Any, ClassVar, Generic, TypeVar, cast, overload
 
 import numpy as np
 
-from .features import Feature, Value
+from .features import Feature, Value, check_features
 from .library import Example, Library
 from .probe import Probe
 
@@ -103,18 +105,43 @@ class ObjectRecord:
         return len(self.values)
 
 
-class ObjectState:
-    """The new example under construction, and the probe it is measured through.
+@dataclass
+class Notes:
+    """A learner's notes on one object, made fresh for every object by
+    :meth:`Learner.new_notes`. A learner that keeps more subclasses this with its own
+    typed fields.
 
-    Learners read ``values`` and ``excluded`` and keep their per-object notes in ``notes``.
+    Attributes:
+        fuller_spent: what the fuller example after an error has measured so far
+            (:func:`cslearn.lookahead.fuller_example`).
     """
 
-    def __init__(self, probe: Probe, record: ObjectRecord):
+    fuller_spent: float = 0.0
+
+
+NotesT = TypeVar("NotesT", bound=Notes)
+IdentT = TypeVar("IdentT")
+
+
+class ObjectState(Generic[NotesT]):
+    """The new example under construction, and the probe it is measured through.
+
+    Learners read ``values`` and ``excluded`` and keep their per-object notes in ``notes``
+    (the learner's own :class:`Notes` type; plain :class:`Notes` when none is given).
+    """
+
+    @overload
+    def __init__(self: ObjectState[Notes], probe: Probe, record: ObjectRecord) -> None: ...
+
+    @overload
+    def __init__(self, probe: Probe, record: ObjectRecord, notes: NotesT) -> None: ...
+
+    def __init__(self, probe: Probe, record: ObjectRecord, notes: Any = None) -> None:
         self.probe = probe
         self.record = record
         self.values: dict[str, Value] = {}
         self.excluded: frozenset[str] = frozenset()
-        self.notes: dict[str, object] = {}
+        self.notes: NotesT = cast(NotesT, Notes() if notes is None else notes)
         self.correct: str | None = None
         self.tried: set[str] = set()  # features measured (or asked for) on this object
         self.unavailable: set[str] = set()  # measured, but cannot be measured here
@@ -157,7 +184,7 @@ class ObjectState:
             return 0.0
         return float(self.probe.cost(feature))
 
-    def costs(self, features: Sequence[Feature]) -> np.ndarray:
+    def costs(self, features: Sequence[Feature]) -> np.ndarray[Any, np.dtype[np.float64]]:
         return np.array([self.cost(f.name) for f in features], float)
 
     def measure(self, feature: str) -> MeasurementRecord | None:
@@ -181,43 +208,66 @@ class ObjectState:
         return rec
 
 
-class Learner(ABC):
+class Learner(ABC, Generic[NotesT, IdentT]):
     """A CS-learning method: the five functions of Table 1 over an example library.
 
-    Subclasses set :attr:`name` and implement the functions. ``run_object`` calls them;
-    learners never call the probe themselves, only through :class:`ObjectState`.
+    ``Learner[N, I]``: ``N`` is the learner's per-object :class:`Notes` type (made by
+    :meth:`new_notes`), ``I`` what :meth:`identify` returns and :meth:`predict` and
+    :meth:`select` read. Subclasses set :attr:`name` and implement the functions.
+    ``run_object`` calls them; learners never call the probe themselves, only through
+    :class:`ObjectState`.
+
+    Parameters follow scikit-learn's discipline: every constructor parameter after
+    ``features`` is stored under its own name, unchanged once validated, so
+    :meth:`get_params` returns what rebuilds the learner
+    (``type(l)(features, **l.get_params())``), and :attr:`PARAMS` is read from the
+    constructor's signature. :func:`cslearn.checks.check_learner` checks all of it.
     """
 
     name: str = "learner"
+    #: the constructor's parameters after ``features``, from its signature
+    PARAMS: ClassVar[tuple[str, ...]] = ()
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        cls.PARAMS = constructor_params(cls)
 
     def __init__(self, features: Sequence[Feature]):
-        self.features = list(features)
+        self.features = check_features(features)
         self.library = Library(self.features)
 
-    def start(self, state: ObjectState) -> None:
-        """Called once per object before the loop (reset per-object notes)."""
+    def get_params(self) -> dict[str, Any]:
+        """The constructor parameters (after ``features``) of this learner, by name."""
+        return {p: getattr(self, p) for p in self.PARAMS}
 
     @abstractmethod
-    def identify(self, state: ObjectState) -> object:
+    def new_notes(self) -> NotesT:
+        """Fresh per-object notes (``run_object`` makes one for every object)."""
+
+    def start(self, state: ObjectState[NotesT]) -> None:
+        """Called once per object before the loop."""
+
+    @abstractmethod
+    def identify(self, state: ObjectState[NotesT]) -> IdentT:
         """The saved examples consistent with what is known of the new object."""
 
     @abstractmethod
-    def predict(self, state: ObjectState, identified: object) -> str | None:
+    def predict(self, state: ObjectState[NotesT], identified: IdentT) -> str | None:
         """A class when one can be predicted from ``identified``, else None."""
 
     @abstractmethod
-    def select(self, state: ObjectState, identified: object) -> str | None:
+    def select(self, state: ObjectState[NotesT], identified: IdentT) -> str | None:
         """The next feature to use (may be known already: then it costs 0), or None."""
 
-    def measured(self, state: ObjectState, feature: str) -> None:
+    def measured(self, state: ObjectState[NotesT], feature: str) -> None:
         """Called after the selected feature's value is known (e.g. to descend a tree)."""
 
     @abstractmethod
-    def discriminate(self, state: ObjectState, error: bool) -> str | None:
+    def discriminate(self, state: ObjectState[NotesT], error: bool) -> str | None:
         """After verification: the next feature to measure to discriminate, or None."""
 
     @abstractmethod
-    def update(self, state: ObjectState, error: bool) -> bool:
+    def update(self, state: ObjectState[NotesT], error: bool) -> bool:
         """Update the library with the new example (class ``state.correct``); saved?"""
 
     @abstractmethod
@@ -228,14 +278,29 @@ class Learner(ABC):
     def library_size(self) -> int:
         return len(self.library)
 
-    def new_example(self, state: ObjectState) -> Example:
+    def new_example(self, state: ObjectState[NotesT]) -> Example:
         """The new example: the values known for this object over the learner's features."""
         names = {f.name for f in self.features}
         values = {k: v for k, v in state.values.items() if k in names}
         return Example(values=values, label=state.correct or "", name=state.record.name)
 
 
-def _predict(learner: Learner, state: ObjectState, limit: int) -> str | None:
+def constructor_params(cls: type) -> tuple[str, ...]:
+    """The names of ``cls``'s constructor parameters after ``self`` and ``features``
+    (a learner's :attr:`Learner.PARAMS`); ``*args``/``**kwargs`` are not parameters."""
+    sig = inspect.signature(cls)
+    names = []
+    for p in list(sig.parameters.values())[1:]:
+        if p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD):
+            continue
+        names.append(p.name)
+    return tuple(names)
+
+
+AnyLearner = Learner[Any, Any]
+
+
+def _predict(learner: AnyLearner, state: ObjectState[Any], limit: int) -> str | None:
     """Steps 2(a)-(d): identify, predict, else select and measure; None = no prediction."""
     for _ in range(limit):
         identified = learner.identify(state)
@@ -251,7 +316,7 @@ def _predict(learner: Learner, state: ObjectState, limit: int) -> str | None:
 
 
 def run_object(
-    learner: Learner,
+    learner: AnyLearner,
     probe: Probe,
     index: int = 1,
     rng: np.random.Generator | None = None,
@@ -266,7 +331,7 @@ def run_object(
             in the order of ``probe.labels``.
     """
     record = ObjectRecord(index=index, name=str(getattr(probe, "name", "") or ""))
-    state = ObjectState(probe, record)
+    state = ObjectState(probe, record, learner.new_notes())
     learner.start(state)
     limit = 4 * (len(learner.features) + 2)
     label = _predict(learner, state, limit)

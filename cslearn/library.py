@@ -21,12 +21,19 @@ import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
-from .errors import LibraryFileError
-from .features import Feature, Kind, Value
+from .errors import InvalidTypeError, InvalidValueError, LibraryFileError, UnknownNameError
+from .features import Feature, Kind, Value, check_features, value_problem
 from .files import write_text_atomic
+
+#: array types of the library's tables and the learners' index sets
+IntArray = npt.NDArray[np.int64]
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
 
 UNKNOWN = -1  # code of a value not measured for that example
 UNSEEN = -2  # code of a value that no saved example has (matches nothing)
@@ -85,8 +92,8 @@ class _NumericCodebook:
             code, gone = min(left, right), max(left, right)
             self.codes = [code if c == gone else c for c in self.codes]
             merge = (gone, code)
-        else:
-            code = left if left is not None else right
+        else:  # one cluster touched (or both sides are the same one)
+            code = next(c for c in (left, right) if c is not None)
         self.values.insert(i, x)
         self.codes.insert(i, code)
         return code, merge
@@ -96,10 +103,8 @@ class Library:
     """The saved examples of one learner, over a fixed list of features."""
 
     def __init__(self, features: Sequence[Feature], examples: Iterable[Example] = ()):
-        self.features = list(features)
+        self.features = check_features(features)
         self.index = {f.name: j for j, f in enumerate(self.features)}
-        if len(self.index) != len(self.features):
-            raise ValueError("feature names must be unique")
         self.examples: list[Example] = []
         self.classes: list[str] = []
         self.class_index: dict[str, int] = {}
@@ -147,8 +152,38 @@ class Library:
             return book.lookup(float(value))
         return self._discrete[j].get(value, UNSEEN)
 
+    def check(self, example: object) -> Example:
+        """``example`` when it is an :class:`Example` over this library's features with
+        values of their kinds and a class name, else the library's error naming what is
+        wrong (:class:`~cslearn.errors.UnknownNameError` for a feature it does not have)."""
+        if not isinstance(example, Example):
+            raise InvalidTypeError(f"a library holds Example objects, not {example!r}")
+        if not isinstance(example.label, str) or not example.label:
+            raise InvalidValueError(
+                f"example {example.name!r}: label must be a class name, not {example.label!r}"
+            )
+        if not isinstance(example.values, Mapping):
+            raise InvalidTypeError(
+                f"example {example.name!r}: values must map feature names to values, "
+                f"not {example.values!r}"
+            )
+        for name, value in example.values.items():
+            j = self.index.get(name) if isinstance(name, str) else None
+            if j is None:
+                raise UnknownNameError(
+                    "feature", str(name), self.index, f"example {example.name!r}"
+                )
+            want = value_problem(self.features[j], value)
+            if want is not None:
+                raise InvalidValueError(
+                    f"example {example.name!r}: feature {name!r} "
+                    f"({self.features[j].kind.value}) must be {want}, not {value!r}"
+                )
+        return example
+
     def add(self, example: Example) -> None:
-        """Save one example (unknown feature names are a programming error)."""
+        """Save one example (checked first: see :meth:`check`)."""
+        self.check(example)
         n = len(self.examples)
         if n == self._cap:
             self._grow()
@@ -198,7 +233,9 @@ class Library:
             idx = idx[~np.isin(self.labels[idx], bad)]
         return idx
 
-    def differences(self, values: Mapping[str, Value], idx: np.ndarray | None = None):
+    def differences(
+        self, values: Mapping[str, Value], idx: IntArray | None = None
+    ) -> tuple[IntArray, FloatArray]:
         """Per-feature differences between ``values`` and saved examples (section 2).
 
         Returns ``(cols, diff)``: the feature columns known in ``values`` and an
@@ -234,10 +271,11 @@ class Library:
             d = np.abs(self.nums[:, j] - float(value)) / self.spans[j]
             diff = np.where(codes == code, 0.0, np.minimum(d, 1.0))
         diff[codes == UNKNOWN] = 0.5
-        return diff
+        out: FloatArray = diff
+        return out
 
     # ---- files --------------------------------------------------------------------------
-    def to_json(self) -> dict:
+    def to_json(self) -> dict[str, Any]:
         return {
             "format": FILE_FORMAT,
             "version": FILE_VERSION,
@@ -299,7 +337,7 @@ class Library:
         for j, d in enumerate(raw_features):
             try:
                 file_features.append(_feature_from_json(d))
-            except (KeyError, TypeError, ValueError, AttributeError) as exc:
+            except (KeyError, TypeError, ValueError, AttributeError, OverflowError) as exc:
                 raise LibraryFileError(
                     f"{path}: feature {j} is malformed ({_problem(exc)}); re-create the library"
                 ) from None
@@ -344,7 +382,7 @@ def _problem(exc: Exception) -> str:
 
 
 def _example_from_json(
-    path: Path, k: int, e, features: Mapping[str, Feature], classes: set[str] | None
+    path: Path, k: int, e: object, features: Mapping[str, Feature], classes: set[str] | None
 ) -> Example:
     """One example of a library file, every value and the label checked."""
     where = f"{path}: example {k}"
@@ -373,27 +411,15 @@ def _example_from_json(
             raise LibraryFileError(
                 f"{where}: has unknown features {[fname]}; valid: {', '.join(sorted(features))}"
             )
-        if f.kind is Kind.BOOLEAN:
-            ok = isinstance(value, bool)
-            want = "true or false"
-        elif f.kind is Kind.NOMINAL:
-            ok = isinstance(value, str)
-            want = "a string"
-        else:
-            ok = (
-                isinstance(value, (int, float))
-                and not isinstance(value, bool)
-                and math.isfinite(value)
-            )
-            want = "a finite number"
-        if not ok:
+        want = value_problem(f, value)
+        if want is not None:
             raise LibraryFileError(
                 f"{where}: feature {fname!r} ({f.kind.value}) must be {want}, not {value!r}"
             )
     return Example(values=dict(values), label=label, name=name)
 
 
-def _feature_to_json(f: Feature) -> dict:
+def _feature_to_json(f: Feature) -> dict[str, Any]:
     return {
         "name": f.name,
         "kind": f.kind.value,
@@ -405,7 +431,7 @@ def _feature_to_json(f: Feature) -> dict:
     }
 
 
-def _feature_from_json(d: dict) -> Feature:
+def _feature_from_json(d: object) -> Feature:
     if not isinstance(d, dict):
         raise TypeError(f"must be an object, not {d!r}")
     if not isinstance(d.get("name"), str) or not isinstance(d.get("group"), (str, type(None))):

@@ -84,13 +84,15 @@ node's choice until the node's examples grew by 5 % (``CSID3.REEVALUATE``).
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from typing import Any
 
 import numpy as np
 
 from .features import Feature
-from .library import Library
+from .framework import ObjectState
+from .library import BoolArray, FloatArray, IntArray, Library
 from .measures import GAIN_EPS, TIE_TOLERANCE, choose, tan
-from .tree import _xlogx, entropy_of, gains
+from .tree import Path, entropy_of, gains, xlogx
 
 #: relative margin by which another feature's estimate must beat the memorised test
 LOOKAHEAD_TOLERANCE = 0.05
@@ -111,51 +113,27 @@ MIN_SHARE = 0.2
 BUDGET = 1_000_000
 
 
-def check_lookahead(lookahead, beam) -> tuple[int, int]:
-    """Validate the options (ValueError naming the parameter)."""
-    for name, v, lo, hi in (
-        ("lookahead", lookahead, 0, MAX_LOOKAHEAD),
-        ("lookahead_beam", beam, 1, 64),
-    ):
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer, float)):
-            raise ValueError(f"{name} must be an integer {lo}..{hi}, not {v!r}")
-        if not np.isfinite(v) or int(v) != v or not lo <= int(v) <= hi:
-            raise ValueError(f"{name} must be an integer {lo}..{hi}, not {v!r}")
-    return int(lookahead), int(beam)
-
-
-def check_error_cost(error_cost) -> float | None:
-    """Validate ``error_cost`` (None, or a finite number >= 0; ValueError naming it)."""
-    if error_cost is None:
-        return None
-    if isinstance(error_cost, bool) or not isinstance(error_cost, (int, float, np.number)):
-        raise ValueError(f"error_cost must be a number >= 0, not {error_cost!r}")
-    if not np.isfinite(error_cost) or error_cost < 0:
-        raise ValueError(f"error_cost must be a finite number >= 0, not {error_cost!r}")
-    return float(error_cost)
-
-
 def fuller_example(
-    state,
+    state: ObjectState[Any],
     features: Sequence[Feature],
     error_cost: float | None,
     error: bool,
     useful: Sequence[Feature] | None = None,
-):
+) -> str | None:
     """Total-cost-aware discrimination: after an error, the next cheapest feature still
     unknown (among ``useful`` when given) while what this adds stays within
     ``error_cost`` (the recovery one error costs), else None. ``state`` is the
     framework's ObjectState (its notes keep the sum)."""
     if error_cost is None or not error or error_cost <= 0:
         return None
-    spent = float(state.notes.get("fuller_spent", 0.0))
+    spent = float(state.notes.fuller_spent)
     name = state.cheapest(features if useful is None else useful)
     if name is None:
         return None
     c = float(state.cost(name))
     if spent + c > error_cost + 1e-9:
         return None
-    state.notes["fuller_spent"] = spent + c
+    state.notes.fuller_spent = spent + c
     return name
 
 
@@ -197,7 +175,7 @@ class PathCosts:
         # last tested column -> cost_after of every feature from there; valid for one
         # object (pass the same dict for every decision on it)
         self.rows: dict[int, np.ndarray] = {} if rows is None else rows
-        self._at: dict[tuple, np.ndarray] = {}
+        self._at: dict[tuple[int, ...], FloatArray] = {}
 
     def at(self, path: tuple[int, ...]) -> np.ndarray:
         """The cost of every feature after the hypothetical tests ``path`` (columns)."""
@@ -219,10 +197,10 @@ class PathCosts:
         return out
 
 
-_MATES: dict[tuple, np.ndarray] = {}
+_MATES: dict[tuple[str, ...], BoolArray] = {}
 
 
-def group_mates(features: Sequence[Feature]) -> np.ndarray:
+def group_mates(features: Sequence[Feature]) -> BoolArray:
     """``mates[i, j]``: features i and j are produced by one procedure (same group)."""
     key = tuple(f.group_key for f in features)
     hit = _MATES.get(key)
@@ -235,9 +213,37 @@ def group_mates(features: Sequence[Feature]) -> np.ndarray:
     return hit
 
 
+#: per split: (codes, p, rows, weights, h, gains, minority); see :func:`expand_wild`
+Children = tuple[
+    IntArray, FloatArray, list[IntArray], list[FloatArray], FloatArray, FloatArray, FloatArray
+]
+
+
+def _branches(
+    col: IntArray, w: FloatArray
+) -> tuple[IntArray, FloatArray, list[IntArray], list[FloatArray]]:
+    """One split's branches (:func:`expand_wild`): the codes present, their frequencies,
+    and each branch's rows and weights, the rows lacking the split shared among them."""
+    known = col >= 0
+    present = np.unique(col[known])
+    wk = np.array([w[col == v].sum() for v in present.tolist()], float)
+    p = wk / wk.sum() if wk.size else wk
+    unknown = np.flatnonzero(~known)
+    rows_s, ws = [], []
+    for b, v in enumerate(present.tolist()):
+        member = np.flatnonzero(col == v)
+        wm = w[member]
+        if unknown.size and p[b] >= MIN_SHARE:  # not over many thin branches
+            member = np.concatenate((member, unknown))
+            wm = np.concatenate((wm, w[unknown] * p[b]))
+        rows_s.append(member)
+        ws.append(wm)
+    return present, p, rows_s, ws
+
+
 def expand_wild(
-    library: Library, idx: np.ndarray, w: np.ndarray, splits: np.ndarray, cols: np.ndarray
-) -> list:
+    library: Library, idx: IntArray, w: FloatArray, splits: IntArray, cols: IntArray
+) -> list[Children]:
     """The children of every feature of ``splits`` over the examples ``idx`` (weights
     ``w``) read as rules (see the module doc): an example lacking the split goes to every
     branch, its weight shared in proportion to the branch frequencies.
@@ -257,21 +263,8 @@ def expand_wild(
     pair_row, pair_branch, pair_w, out_meta = [], [], [], []
     nbt = 0
     for s in splits.tolist():
-        col = codes_all[:, s]
-        known = col >= 0
-        present = np.unique(col[known])
-        wk = np.array([w[col == v].sum() for v in present.tolist()], float)
-        p = wk / wk.sum() if wk.size else wk
-        unknown = np.flatnonzero(~known)
-        rows_s, ws = [], []
-        for b, v in enumerate(present.tolist()):
-            member = np.flatnonzero(col == v)
-            wm = w[member]
-            if unknown.size and p[b] >= MIN_SHARE:  # not over many thin branches
-                member = np.concatenate((member, unknown))
-                wm = np.concatenate((wm, w[unknown] * p[b]))
-            rows_s.append(member)
-            ws.append(wm)
+        present, p, rows_s, ws = _branches(codes_all[:, s], w)
+        for b, (member, wm) in enumerate(zip(rows_s, ws)):
             pair_row.append(member)
             pair_w.append(wm)
             pair_branch.append(np.full(member.size, nbt + b, dtype=np.int64))
@@ -289,7 +282,7 @@ def expand_wild(
     cls = np.bincount(br * k + y, weights=pw, minlength=nbt * k).reshape(nbt, k)
     n_b = cls.sum(axis=1)
     nb1 = np.where(n_b > 0, n_b, 1.0)
-    h_b = np.log2(nb1) - _xlogx(cls).sum(axis=1) / nb1
+    h_b = np.log2(nb1) - xlogx(cls).sum(axis=1) / nb1
     h_b = np.where(h_b > 1e-9, h_b, 0.0)
     minority = np.where(n_b > 0, 1.0 - cls.max(axis=1) / nb1, 0.0)
     m = cols.size
@@ -303,7 +296,7 @@ def expand_wild(
         wts = np.broadcast_to(pw[:, None], sub.shape)[ok]
         counts = np.bincount(flat, weights=wts, minlength=nbt * total * k).reshape(nbt, total, k)
         n_code = counts.sum(axis=2)
-        per_code = _xlogx(n_code) - _xlogx(counts).sum(axis=2)
+        per_code = xlogx(n_code) - xlogx(counts).sum(axis=2)
         weighted = np.add.reduceat(per_code, off, axis=1)
         n_known_m = np.add.reduceat(n_code, off, axis=1)
         hb = h_b[:, None]
@@ -329,7 +322,7 @@ class Lookahead:
         self.rollouts = 0  # greedy completion nodes counted, for benchmarks
         self.expansions = 0  # vectorised counts (expand_wild calls), for benchmarks
         self.work = 0  # (example, split, column) cells counted: bounded per decision
-        self._memo: dict = {}
+        self._memo: dict[tuple[Any, ...], float] = {}
         self._refuted: tuple[int, int, np.ndarray] | None = None  # (layout, n, mask)
         self._budget = BUDGET  # the work count at which this decision's search stops
 
@@ -369,7 +362,7 @@ class Lookahead:
         self._refuted = (lib.layout, n, mask)
         return mask
 
-    def rules(self, trail, classes: np.ndarray | None = None) -> np.ndarray:
+    def rules(self, trail: Path, classes: BoolArray | None = None) -> IntArray:
         """The examples (not refuted; of ``classes`` when given) consistent with the
         (column, code) pairs of ``trail``: each knows the value or lacks the feature."""
         lib = self.library
@@ -394,15 +387,17 @@ class Lookahead:
         return float(h * np.min(c[pos] / g[pos]))
 
     @staticmethod
-    def significant(g: np.ndarray, n: int) -> np.ndarray:
+    def significant(g: FloatArray, n: float) -> BoolArray:
         """Mask of the gains unlikely to be noise over ``n`` examples (see SIGNIFICANCE)."""
-        return (g > GAIN_EPS) & (2.0 * n * np.log(2.0) * g >= SIGNIFICANCE)
+        out: BoolArray = (g > GAIN_EPS) & (2.0 * n * np.log(2.0) * g >= SIGNIFICANCE)
+        return out
 
-    def _beam(self, g: np.ndarray, c: np.ndarray, n: int, extra: int | None = None) -> np.ndarray:
+    def _beam(self, g: FloatArray, c: FloatArray, n: float, extra: int | None = None) -> IntArray:
         """Positions (into g) of the significant features worth expanding."""
         pos = np.flatnonzero(self.significant(g, n))
+        chosen: list[int]
         if pos.size <= self.beam:
-            chosen = list(pos)
+            chosen = pos.tolist()
         else:
             by_gain = pos[np.argsort(-g[pos], kind="stable")]
             with np.errstate(divide="ignore"):
@@ -415,11 +410,20 @@ class Lookahead:
             chosen.append(extra)
         return np.array(sorted(chosen), dtype=np.int64)
 
-    def _key(self, trail, costs: PathCosts):
+    def _key(self, trail: Path, costs: PathCosts) -> Path | frozenset[tuple[int, int]]:
         # Without cost_after the costs do not depend on the order of the tests.
         return trail if costs.after is not None else frozenset(trail)
 
-    def q_values(self, idx, w, cand, pick, depth, trail, costs: PathCosts) -> np.ndarray:
+    def q_values(
+        self,
+        idx: IntArray,
+        w: FloatArray,
+        cand: IntArray,
+        pick: IntArray,
+        depth: int,
+        trail: Path,
+        costs: PathCosts,
+    ) -> FloatArray:
         """Q_depth(S, F) for the candidates at positions ``pick`` of ``cand``, S = the rules
         ``idx`` (weights ``w``) at the end of ``trail`` (the hypothetical path from the
         node decided, (column, code) pairs)."""
@@ -444,7 +448,18 @@ class Lookahead:
             out[r] = float(c_here[p]) + val
         return out
 
-    def rollout(self, idx, w, cand, trail, costs: PathCosts, h, g, minority, depth: int = 0):
+    def rollout(
+        self,
+        idx: IntArray,
+        w: FloatArray,
+        cand: IntArray,
+        trail: Path,
+        costs: PathCosts,
+        h: float,
+        g: FloatArray,
+        minority: float,
+        depth: int = 0,
+    ) -> float:
         """The horizon: the expected cost of finishing S with the greedy measure (I^2/C),
         as CS-ID3 would, over the rules; memoised per decision. Beyond ``MAX_ROLLOUT``
         tests the entropy priced at the cheapest cost per bit stands in."""
@@ -481,7 +496,18 @@ class Lookahead:
         self._memo[key] = out
         return out
 
-    def value(self, idx, w, cand, trail, costs, h, g, minority, depth: int = 1) -> float:
+    def value(
+        self,
+        idx: IntArray,
+        w: FloatArray,
+        cand: IntArray,
+        trail: Path,
+        costs: PathCosts,
+        h: float,
+        g: FloatArray,
+        minority: float,
+        depth: int = 1,
+    ) -> float:
         """V_depth(S): 0 at a leaf, else the best Q over the beam."""
         if h <= 0.0 or minority <= NOISE or not (g > GAIN_EPS).any():
             return 0.0
@@ -536,7 +562,7 @@ class Lookahead:
         if h <= 0.0 or not ok.any():
             return fallback() if fallback is not None else None
         pick = self._beam(np.where(informative, gr, 0.0), c, rules.size, preferred)
-        if not pick.size:  # only with a beam of 0 (check_lookahead refuses one)
+        if not pick.size:  # only with a beam of 0 (CSID3 refuses one)
             return fallback() if fallback is not None else None
         self._memo = {}
         self._budget = self.work + BUDGET

@@ -18,7 +18,8 @@ Measure = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 def _divide(num: np.ndarray, cost: np.ndarray) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(cost > 0, num / np.where(cost > 0, cost, 1.0), np.inf)
+        out: np.ndarray = np.where(cost > 0, num / np.where(cost > 0, cost, 1.0), np.inf)
+    return out
 
 
 def tan(gain: np.ndarray, cost: np.ndarray) -> np.ndarray:
@@ -28,7 +29,8 @@ def tan(gain: np.ndarray, cost: np.ndarray) -> np.ndarray:
 
 def nunez(gain: np.ndarray, cost: np.ndarray) -> np.ndarray:
     """(2^I - 1) / (C + 1) (Nunez, 1991: EG2)."""
-    return (np.exp2(gain) - 1.0) / (cost + 1.0)
+    out: np.ndarray = (np.exp2(gain) - 1.0) / (cost + 1.0)
+    return out
 
 
 def norton(gain: np.ndarray, cost: np.ndarray) -> np.ndarray:

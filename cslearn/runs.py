@@ -27,10 +27,12 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from itertools import count
+from typing import Any
 
 import numpy as np
 
-from .framework import Learner, ObjectRecord, run_object
+from .errors import InvalidValueError
+from .framework import AnyLearner, ObjectRecord, run_object
 from .probe import Probe
 
 DEFAULT_WINDOW = 100
@@ -94,7 +96,7 @@ class RunResult:
             return None
         return self.total_cost + self.error_cost * self.total_errors
 
-    def metrics(self) -> dict:
+    def metrics(self) -> dict[str, Any]:
         extra = {}
         if self.error_cost is not None:
             extra = {"total_cost_with_errors": self.total_cost_with_errors}
@@ -118,7 +120,7 @@ def _probes(source: Iterable[Probe] | Callable[[int], Probe]) -> Iterator[Probe]
 
 
 def run_sequence(
-    learner: Learner,
+    learner: AnyLearner,
     probes: Iterable[Probe] | Callable[[int], Probe],
     window: int = DEFAULT_WINDOW,
     max_objects: int = 10_000,
@@ -136,8 +138,8 @@ def run_sequence(
         rng: passed to :func:`run_object` for guessing classes (None: in label order).
         on_object: called with each record as it is made (progress, recording).
     """
-    if window < 1:
-        raise ValueError("window must be >= 1")
+    if isinstance(window, bool) or not isinstance(window, (int, np.integer)) or window < 1:
+        raise InvalidValueError(f"window must be an integer >= 1, not {window!r}")
     error_cost = getattr(learner, "error_cost", None)
     result = RunResult(
         learner=learner.name,

@@ -23,29 +23,38 @@ learner would build from its library classifies exactly as the learner does when
 do not depend on state -- up to a value that matches nothing with ``fallback="nearest"``:
 there the lazy path re-selects from the root (:mod:`cslearn.learners.cs_id3`), which a
 static tree cannot, and the full tree takes the nearest branch where it stands. CS-ID3
-with ``identify="distance"`` (the robot's) does not follow a path at all: it also reads
+with ``identification="distance"`` (the robot's) does not follow a path at all: it also reads
 the values revealed with the tested ones, so its full tree only approximates it.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Hashable, Sequence
+from collections.abc import Callable, Hashable, Iterable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+import numpy.typing as npt
 
 from .features import Value
-from .library import UNKNOWN, Library, majority
+from .library import UNKNOWN, FloatArray, IntArray, Library, majority
 from .measures import GAIN_EPS, TIE_TOLERANCE, Measure, choose
+from .probe import Probe
 
 CostFn = Callable[[str], float]
-Chooser = Callable[[np.ndarray, np.ndarray, np.ndarray, "int | None"], "int | None"]
+#: a node's (column, branch code) pairs from the root
+Path = tuple[tuple[int, int], ...]
+#: ``chooser(idx, candidates, gains, preferred_position)`` -> a position or None
+Chooser = Callable[[IntArray, IntArray, FloatArray, "int | None"], "int | None"]
+#: ``chooser_for(path, node_costs)``: the chooser of a full tree's node
+ChooserFor = Callable[[Path, FloatArray], Chooser]
+#: the costs of a full tree's nodes: fixed, or a function of the features tested above
+NodeCosts = FloatArray | Callable[[tuple[str, ...]], FloatArray]
 
 
 _XLOGX = np.zeros(1)  # n * log2(n) for integer n, grown on demand
 
 
-def _xlogx(c: np.ndarray) -> np.ndarray:
+def xlogx(c: npt.ArrayLike) -> FloatArray:
     """c * log2(c) (0 for 0); counts are integers, so a lookup table serves them."""
     global _XLOGX
     c = np.asarray(c)
@@ -55,7 +64,8 @@ def _xlogx(c: np.ndarray) -> np.ndarray:
             n = np.arange(max(top + 1, 2 * _XLOGX.size), dtype=float)
             with np.errstate(divide="ignore", invalid="ignore"):
                 _XLOGX = np.where(n > 0, n * np.log2(np.maximum(n, 1)), 0.0)
-        return _XLOGX[c]
+        table: FloatArray = _XLOGX[c]
+        return table
     c = c.astype(float)
     out = np.zeros_like(c)
     pos = c > 0
@@ -69,7 +79,7 @@ def entropy_of(library: Library, idx: np.ndarray) -> float:
         return 0.0
     counts = np.bincount(library.labels[idx], minlength=len(library.classes))
     n = idx.size
-    return float(np.log2(n) - _xlogx(counts).sum() / n)
+    return float(np.log2(n) - xlogx(counts).sum() / n)
 
 
 def gains(library: Library, idx: np.ndarray, cols: np.ndarray) -> np.ndarray:
@@ -94,11 +104,12 @@ def gains(library: Library, idx: np.ndarray, cols: np.ndarray) -> np.ndarray:
     flat = ((offsets[None, :] + sub) * k + y[:, None])[known]
     counts = np.bincount(flat, minlength=total * k).reshape(total, k)
     n_v = counts.sum(axis=1)
-    per_branch = _xlogx(n_v) - _xlogx(counts).sum(axis=1)  # n_v * H(S_v)
+    per_branch = xlogx(n_v) - xlogx(counts).sum(axis=1)  # n_v * H(S_v)
     feature_of_branch = np.repeat(np.arange(cols.size), nb)
     weighted = np.bincount(feature_of_branch, weights=per_branch, minlength=cols.size)
     n_unknown = n - known.sum(axis=0)
-    return h - weighted / n - (n_unknown / n) * h
+    out: FloatArray = h - weighted / n - (n_unknown / n) * h
+    return out
 
 
 def count_table(library: Library, idx: np.ndarray, width: int) -> np.ndarray:
@@ -123,14 +134,15 @@ def gains_from_counts(
     n = per_class.sum()
     if n == 0:
         return np.zeros(cols.size)
-    h = float(np.log2(n) - _xlogx(per_class).sum() / n)
+    h = float(np.log2(n) - xlogx(per_class).sum() / n)
     if h == 0.0:
         return np.zeros(cols.size)
     known = c[:, 1:, :]
     n_v = known.sum(axis=2)
-    weighted = (_xlogx(n_v) - _xlogx(known).sum(axis=2)).sum(axis=1)
+    weighted = (xlogx(n_v) - xlogx(known).sum(axis=2)).sum(axis=1)
     n_unknown = c[:, 0, :].sum(axis=1)
-    return h - weighted / n - (n_unknown / n) * h
+    out: FloatArray = h - weighted / n - (n_unknown / n) * h
+    return out
 
 
 class CountCache:
@@ -145,7 +157,7 @@ class CountCache:
     def __init__(self, library: Library, limit: int = 256):
         self.library = library
         self.limit = limit
-        self.tables: dict[tuple, np.ndarray] = {}
+        self.tables: dict[Path, IntArray] = {}
         self._layout = library.layout
         self._version = library.version
         self._width = 0
@@ -161,7 +173,7 @@ class CountCache:
             self._version = lib.version
             self._width = max(8, 2 * need)
 
-    def get(self, path: tuple, idx_all: np.ndarray) -> np.ndarray:
+    def get(self, path: Path, idx_all: IntArray) -> IntArray:
         """The table of the node at ``path`` whose examples (every class) are ``idx_all``."""
         self._check_layout()
         table = self.tables.get(path)
@@ -321,9 +333,9 @@ def build_tree(
     idx: np.ndarray | None = None,
     candidates: Sequence[str] | None = None,
     tolerance: float = TIE_TOLERANCE,
-    memory: dict | None = None,
+    memory: dict[Path, int] | None = None,
     path_cost_fn: Callable[[str, tuple[str, ...]], float] | None = None,
-    chooser_for: Callable[[tuple, np.ndarray], Chooser] | None = None,
+    chooser_for: ChooserFor | None = None,
 ) -> Node:
     """Build the whole tree from ``library`` (ID3 style, with any selection measure).
 
@@ -343,6 +355,7 @@ def build_tree(
         chooser_for: ``(path, node_costs) -> chooser`` giving each internal node's choice
             (see :func:`node_step`); None: the measure chooses (I^2/C).
     """
+    costs: NodeCosts
     if cost_fn is None:
         costs = np.array([f.cost for f in library.features], float)
     else:
@@ -355,60 +368,55 @@ def build_tree(
         cand = np.array([library.index[c] for c in candidates], dtype=np.int64)
     if path_cost_fn is not None:
         names = [f.name for f in library.features]
-        costs = lambda tested: np.array([float(path_cost_fn(n, tested)) for n in names])  # noqa: E731
-    return _build(
-        library, np.asarray(idx), cand, measure, costs, tolerance, memory, (), chooser_for
+
+        def costs(tested: tuple[str, ...]) -> FloatArray:
+            return np.array([float(path_cost_fn(n, tested)) for n in names])
+
+    return _Builder(library, measure, costs, tolerance, memory, chooser_for).build(
+        np.asarray(idx), cand, ()
     )
 
 
-def _build(library, idx, cand, measure, costs, tol, memory, path, chooser_for=None) -> Node:
-    if callable(costs):  # path-dependent: the costs at this node, after the path's tests
-        tested = tuple(library.features[c].name for c, _ in path)
-        node_costs = costs(tested)
-        return _build_at(
-            library, idx, cand, measure, node_costs, tol, memory, path, costs, chooser_for
-        )
-    return _build_at(library, idx, cand, measure, costs, tol, memory, path, costs, chooser_for)
+@dataclass(frozen=True)
+class _Builder:
+    """What every node of one :func:`build_tree` shares."""
 
+    library: Library
+    measure: Measure
+    costs: NodeCosts
+    tol: float
+    memory: dict[Path, int] | None
+    chooser_for: ChooserFor | None
 
-def _build_at(
-    library, idx, cand, measure, costs, tol, memory, path, child_costs, chooser_for=None
-) -> Node:
-    preferred = memory.get(path) if memory is not None else None
-    chooser = chooser_for(path, costs) if chooser_for is not None else None
-    step = node_step(library, idx, cand, measure, costs[cand], tol, preferred, chooser=chooser)
-    if step.feature is None:
-        return Node(label=step.label, size=int(idx.size))
-    col = step.feature
-    if memory is not None:
-        memory[path] = col
-    node = Node(
-        label=majority(library, idx), feature=library.features[col].name, size=int(idx.size)
-    )
-    rest = cand[cand != col]
-    codes = library.codes[idx, col]
-    for code in np.unique(codes[codes >= 0]):
-        child = idx[codes == code]
-        rep_row = child.min()
-        rep = library.examples[rep_row].values[node.feature]
-        node.branches[int(code)] = (
-            rep,
-            _build(
-                library,
-                child,
-                rest,
-                measure,
-                child_costs,
-                tol,
-                memory,
-                path + ((col, int(code)),),
-                chooser_for,
-            ),
+    def build(self, idx: IntArray, cand: IntArray, path: Path) -> Node:
+        library = self.library
+        if callable(self.costs):  # path-dependent: the costs here, after the path's tests
+            costs = self.costs(tuple(library.features[c].name for c, _ in path))
+        else:
+            costs = self.costs
+        memory = self.memory
+        preferred = memory.get(path) if memory is not None else None
+        chooser = self.chooser_for(path, costs) if self.chooser_for is not None else None
+        step = node_step(
+            library, idx, cand, self.measure, costs[cand], self.tol, preferred, chooser=chooser
         )
-    unknown = idx[codes == UNKNOWN]
-    if unknown.size:
-        node.unknown = Node(label=majority(library, unknown), size=int(unknown.size))
-    return node
+        if step.feature is None:
+            return Node(label=step.label, size=int(idx.size))
+        col = step.feature
+        if memory is not None:
+            memory[path] = col
+        name = library.features[col].name
+        node = Node(label=majority(library, idx), feature=name, size=int(idx.size))
+        rest = cand[cand != col]
+        codes = library.codes[idx, col]
+        for code in np.unique(codes[codes >= 0]):
+            child = idx[codes == code]
+            rep = library.examples[child.min()].values[name]
+            node.branches[int(code)] = (rep, self.build(child, rest, path + ((col, int(code)),)))
+        unknown = idx[codes == UNKNOWN]
+        if unknown.size:
+            node.unknown = Node(label=majority(library, unknown), size=int(unknown.size))
+        return node
 
 
 def signature(node: Node) -> Hashable:
@@ -429,7 +437,7 @@ def signature(node: Node) -> Hashable:
     return (node.feature, branches, unknown)
 
 
-def _value_key(v: Value) -> tuple:
+def _value_key(v: Value) -> tuple[int, str]:
     if isinstance(v, bool):
         return (0, str(v))
     if isinstance(v, (int, float)):
@@ -452,7 +460,7 @@ def count_nodes(node: Node) -> int:
 
 
 def classify(
-    node: Node, library: Library, probe, fallback: str = "unknown"
+    node: Node, library: Library, probe: Probe, fallback: str = "unknown"
 ) -> tuple[str | None, float, list[str]]:
     """Classify the object in front of ``probe`` with a full tree, paying through the probe.
 
@@ -462,10 +470,10 @@ def classify(
     Returns:
         (predicted class, cost paid, names of the features tested).
     """
-    known: dict[str, Value] = {}
+    known: dict[str, Value | None] = {}
     cost = 0.0
     tested: list[str] = []
-    while not node.is_leaf:
+    while node.feature is not None:
         name = node.feature
         if name not in known:
             cost += float(probe.cost(name))
@@ -490,7 +498,9 @@ def _child(node: Node, library: Library, name: str, value: Value | None, fallbac
     return Node(label=node.label)
 
 
-def tree_cost(node: Node, library: Library, probes, fallback: str = "unknown") -> float:
+def tree_cost(
+    node: Node, library: Library, probes: Iterable[Probe], fallback: str = "unknown"
+) -> float:
     """Mean cost the tree pays to classify each object of ``probes`` (an iterable of probes)."""
     total, n = 0.0, 0
     for p in probes:

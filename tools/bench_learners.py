@@ -8,7 +8,7 @@ paths, whose counts CS-ID3 keeps), then ``--objects`` new objects through the Ta
 loop. Reported:
 milliseconds per object of the learner's own work (identify, predict, select,
 discriminate, update), with the probe's time subtracted. "by distance" is CS-ID3 as the
-robot runs it (``identify="distance"``).
+robot runs it (``identification="distance"``).
 
 * CS-ID3 and CS-IBL libraries hold partial examples (each feature known with probability
   0.5), as they do in use; ID3's holds complete examples.
@@ -186,7 +186,9 @@ def lookahead_ms(n, k, objects, rng, warmup=5) -> tuple:
 
     feats = robot_like_features()
     x, y = make_data(n, feats, rng)
-    learner = make_learner("cs-id3", feats, lookahead=k, identify="distance", fallback="nearest")
+    learner = make_learner(
+        "cs-id3", feats, lookahead=k, identification="distance", fallback="nearest"
+    )
     # partial examples as the robot saves them: whole procedures known or not
     mask = np.repeat(rng.random((n, 24)) < 0.5, 3, axis=1)
     for i in range(n):
@@ -288,7 +290,7 @@ def main(argv=None) -> int:
             args.objects,
             same,
             args.warmup,
-            identify="distance",
+            identification="distance",
             fallback="nearest",
         )
         cs_ibl = learner_ms("cs-ibl", n, feats, x, y, True, args.objects, rng, args.warmup)

@@ -20,9 +20,11 @@ import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cache
+from typing import Any
 
 import numpy as np
 
+from ..errors import InvalidValueError
 from ..features import Feature, Kind
 from ..probe import TableProbe
 
@@ -38,7 +40,11 @@ PAPER_CONCEPT = "(A and B) or (C and D)"
 
 
 # ---- concepts -----------------------------------------------------------------------------
-class ConceptSyntaxError(ValueError):
+#: a parsed concept: ("var", name), ("not", t), ("and", t, u) or ("or", t, u)
+ConceptTree = tuple[Any, ...]
+
+
+class ConceptSyntaxError(InvalidValueError):
     """A concept that does not parse (the scenario layer names the file and key)."""
 
 
@@ -47,14 +53,14 @@ class Concept:
     """A parsed Boolean concept: ``and``, ``or``, ``not``, parentheses, feature names."""
 
     text: str
-    tree: tuple
+    tree: ConceptTree
 
     @property
     def names(self) -> list[str]:
         """Feature names in order of first appearance."""
         out: list[str] = []
 
-        def walk(t):
+        def walk(t: ConceptTree) -> None:
             if t[0] == "var":
                 if t[1] not in out:
                     out.append(t[1])
@@ -65,12 +71,12 @@ class Concept:
         walk(self.tree)
         return out
 
-    def evaluate(self, values: Mapping[str, object]):
+    def evaluate(self, values: Mapping[str, Any]) -> Any:
         """The concept's value; works on bools or on numpy Boolean arrays."""
         return _eval(self.tree, values)
 
 
-def _eval(t, values):
+def _eval(t: ConceptTree, values: Mapping[str, Any]) -> Any:
     op = t[0]
     if op == "var":
         return values[t[1]]
@@ -101,10 +107,10 @@ def parse_concept(text: str) -> Concept:
         pos = m.end()
     k = 0
 
-    def peek():
+    def peek() -> str | None:
         return tokens[k][0] if k < len(tokens) else None
 
-    def take(expected=None):
+    def take(expected: str | None = None) -> tuple[str, int]:
         nonlocal k
         if k >= len(tokens):
             raise ConceptSyntaxError(
@@ -116,21 +122,21 @@ def parse_concept(text: str) -> Concept:
         k += 1
         return tok
 
-    def expr():
+    def expr() -> ConceptTree:
         t = term()
         while peek() == "or":
             take()
             t = ("or", t, term())
         return t
 
-    def term():
+    def term() -> ConceptTree:
         t = factor()
         while peek() == "and":
             take()
             t = ("and", t, factor())
         return t
 
-    def factor():
+    def factor() -> ConceptTree:
         tok, at = take()
         if tok == "not":
             return ("not", factor())

@@ -7,10 +7,11 @@ expected-cost tree over the library)."""
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 from ..errors import UnknownNameError
 from ..features import Feature
-from ..framework import Learner
+from ..framework import AnyLearner
 from .cs_ibl import CSIBL
 from .cs_id3 import CSID3, CSID3Lookahead
 from .cs_opt import CSOpt
@@ -21,7 +22,7 @@ from .id3 import ID3
 from .idx import IDX
 from .mincost import MinCost
 
-LEARNERS: dict[str, type[Learner]] = {
+LEARNERS: dict[str, type[AnyLearner]] = {
     "cs-id3": CSID3,
     "id3": ID3,
     "cs-ibl": CSIBL,
@@ -35,16 +36,18 @@ LEARNERS: dict[str, type[Learner]] = {
 }
 
 
-def make_learner(name: str, features: Sequence[Feature], **params) -> Learner:
+def make_learner(name: str, features: Sequence[Feature], **params: Any) -> AnyLearner:
     """A new learner called ``name`` over ``features``.
 
     Raises:
         UnknownNameError: an unknown learner or parameter name.
     """
     try:
-        cls = LEARNERS[name]
+        cls = LEARNERS[name] if isinstance(name, str) else None
+        if cls is None:
+            raise KeyError(name)
     except KeyError:
-        raise UnknownNameError("learner", name, LEARNERS) from None
+        raise UnknownNameError("learner", str(name), LEARNERS) from None
     for key in params:
         if key not in cls.PARAMS:
             raise UnknownNameError(f"parameter of learner '{name}'", key, cls.PARAMS or ["(none)"])

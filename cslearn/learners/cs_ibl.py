@@ -30,22 +30,54 @@ does not choose tests by the expected cost of a tree but by templates (equation 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..features import Feature
-from ..framework import ObjectState
-from ..lookahead import check_error_cost, fuller_example
-from .distance import IncrementalDistances, InstanceLearner, distances, nearest_class
-from .params import number_param
+from ..framework import Notes, ObjectState
+from ..library import FloatArray, IntArray
+from ..lookahead import fuller_example
+from .distance import Distances, IncrementalDistances, InstanceLearner, distances, nearest_class
+from .params import number_param, optional_number_param
 
 
-class CSIBL(InstanceLearner):
+@dataclass
+class DistanceNotes(Notes):
+    """CS-IBL's notes on one object: the distances of every saved example to it, kept
+    up to date as its values become known (None until the first identification)."""
+
+    dist: IncrementalDistances | None = None
+
+
+@dataclass
+class Match:
+    """What CS-IBL identified (see the module doc).
+
+    Attributes:
+        idx: the saved examples of the classes not excluded.
+        dist: their squared distances to the new example, with bounds.
+        now, low, high: the Euclidean distances and their bounds (empty without examples).
+        ident: positions (into ``idx``) of the identified examples.
+        label: the class the stopping rule predicts, or None.
+        choice: the feature to measure next, or None.
+    """
+
+    idx: IntArray
+    dist: Distances
+    now: FloatArray
+    low: FloatArray
+    high: FloatArray
+    ident: IntArray
+    label: str | None = None
+    choice: str | None = None
+
+
+class CSIBL(InstanceLearner[DistanceNotes, Match]):
     """CS-IBL with match distance ``d`` and discrimination distance ``c`` (both 0: the
     most cost-sensitive version, as in section 2.3)."""
 
     name = "cs-ibl"
-    PARAMS = ("d", "c", "error_cost")
 
     def __init__(
         self,
@@ -57,10 +89,10 @@ class CSIBL(InstanceLearner):
         super().__init__(features)
         self.d = number_param("d", d, meaning="match distance")
         self.c = number_param("c", c, allow_inf=True, meaning="discrimination distance")
-        self.error_cost = check_error_cost(error_cost)
+        self.error_cost = optional_number_param("error_cost", error_cost, "cost of an error")
         self._p_cache: tuple[int, list[np.ndarray]] | None = None
 
-    def _value_probabilities(self) -> list[np.ndarray]:
+    def _value_probabilities(self) -> list[FloatArray]:
         """Per feature: the fraction of saved examples (knowing it) in each branch code."""
         lib = self.library
         if self._p_cache is None or self._p_cache[0] != lib.version:
@@ -74,21 +106,25 @@ class CSIBL(InstanceLearner):
             self._p_cache = (lib.version, probs)
         return self._p_cache[1]
 
-    def identify(self, state: ObjectState) -> dict:
+    def new_notes(self) -> DistanceNotes:
+        return DistanceNotes()
+
+    def identify(self, state: ObjectState[DistanceNotes]) -> Match:
         lib = self.library
-        inc = state.notes.get("dist")
+        inc = state.notes.dist
         if inc is None:
-            inc = state.notes["dist"] = IncrementalDistances(lib)
+            inc = state.notes.dist = IncrementalDistances(lib)
         inc.update(state.values)
+        inc.unavailable(state.unavailable)
         idx = lib.indices_without(state.excluded)
         dist = inc.view(idx)
-        info = {"idx": idx, "dist": dist, "choice": None}
+        none = np.zeros(0)
         if idx.size == 0:
-            return info
+            return Match(idx, dist, none, none, none, np.zeros(0, dtype=np.int64))
         # Distances compared as Euclidean distances (square roots of the sums).
         now, low, high = np.sqrt(dist.now), np.sqrt(dist.low), np.sqrt(dist.high)
         ident = np.flatnonzero(now <= now.min() + self.d + 1e-12)
-        info.update(now=now, low=low, high=high, ident=ident)
+        info = Match(idx, dist, now, low, high, ident)
         # Stopping rule: an identified example whose upper bound beats every other class.
         labels = lib.labels[idx]
         k = len(lib.classes)
@@ -101,7 +137,7 @@ class CSIBL(InstanceLearner):
         wins = ident[high[ident] < other_low]
         if wins.size:
             best = wins[np.lexsort((wins, high[wins]))[0]]
-            info["label"] = lib.classes[labels[best]]
+            info.label = lib.classes[labels[best]]
             return info
         has_missing = inc.missing_rows(idx[ident]).any(axis=1)
         cands = ident[has_missing]
@@ -110,10 +146,17 @@ class CSIBL(InstanceLearner):
             blocking = np.flatnonzero((labels != labels[chosen]) & (low <= high[chosen] + 1e-12))
             cands = blocking[inc.missing_rows(idx[blocking]).any(axis=1)]
         if cands.size:
-            info["choice"] = self._choose(state, idx, inc, now, cands)
+            info.choice = self._choose(state, idx, inc, now, cands)
         return info
 
-    def _choose(self, state, idx, inc, now, cands) -> str:
+    def _choose(
+        self,
+        state: ObjectState[DistanceNotes],
+        idx: IntArray,
+        inc: IncrementalDistances,
+        now: FloatArray,
+        cands: IntArray,
+    ) -> str:
         """Equations 1 and 2 over the candidate examples; the chosen example's best feature."""
         lib = self.library
         probs = self._value_probabilities()
@@ -148,17 +191,17 @@ class CSIBL(InstanceLearner):
         best = min(range(cands.size), key=lambda r: (-score[r], d[r], cands[r]))
         return self.features[int(order[best, 0])].name
 
-    def predict(self, state: ObjectState, info: dict) -> str | None:
-        if "label" in info:
-            return info["label"]
-        if info["idx"].size and info["choice"] is None:
-            return nearest_class(self.library, info["idx"], info["now"])
+    def predict(self, state: ObjectState[DistanceNotes], info: Match) -> str | None:
+        if info.label is not None:
+            return info.label
+        if info.idx.size and info.choice is None:
+            return nearest_class(self.library, info.idx, info.now)
         return None
 
-    def select(self, state: ObjectState, info: dict) -> str | None:
-        return info["choice"]
+    def select(self, state: ObjectState[DistanceNotes], info: Match) -> str | None:
+        return info.choice
 
-    def discriminate(self, state: ObjectState, error: bool) -> str | None:
+    def discriminate(self, state: ObjectState[DistanceNotes], error: bool) -> str | None:
         if not error or not len(self.library):
             return None
         lib = self.library
@@ -166,7 +209,7 @@ class CSIBL(InstanceLearner):
         values = {k: v for k, v in state.values.items() if k in lib.index}
         _, diff = lib.differences(values, idx)
         gap = np.sqrt((diff**2).sum(axis=1))
-        other = lib.labels != lib.class_index.get(state.correct, -1)
+        other = lib.labels != lib.class_index.get(state.correct or "", -1)
         conflicting = np.flatnonzero(other & (gap <= self.c + 1e-9))
         if not conflicting.size:
             return fuller_example(state, self.features, self.error_cost, error)

@@ -22,7 +22,7 @@ follow the branch of the nearest value at every node from then on; the features 
 so far cost 0 there, so they are re-selected first. Numeric values merge within the
 expected error in the library itself.
 
-``identify="distance"`` (the robot's default) identifies as the framework defines it
+``identification="distance"`` (the robot's default) identifies as the framework defines it
 (section 2, item 1; Table 2, d = 0) instead of by the path: the examples at the least
 distance from *every* value known of the object, so the values a procedure reveals with
 the selected feature (a D-Scan's Depth and Top-Hole? with its Height) count as well.
@@ -53,48 +53,96 @@ Selection options beyond the paper (defaults off: the paper's CS-ID3):
 from __future__ import annotations
 
 from collections.abc import Hashable, Sequence
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..errors import InvalidTypeError
 from ..features import Feature
-from ..framework import Learner, ObjectState
-from ..library import Library, majority
+from ..framework import Learner, Notes, ObjectState
+from ..library import BoolArray, FloatArray, IntArray, Library, majority
 from ..lookahead import (
     DEFAULT_BEAM,
+    MAX_LOOKAHEAD,
     Lookahead,
     PathCosts,
-    check_error_cost,
-    check_lookahead,
     fuller_example,
-    group_mates,
     useful_features,
 )
-from ..measures import TIE_TOLERANCE, choose, get_measure
-from ..tree import CountCache, Node, build_tree, follow, gains_from_counts, node_step, signature
-from .params import number_param
+from ..measures import MEASURES, TIE_TOLERANCE, Measure, get_measure
+from ..tree import (
+    Chooser,
+    CountCache,
+    Node,
+    Path,
+    Step,
+    build_tree,
+    follow,
+    gains_from_counts,
+    node_step,
+    signature,
+)
+from .choices import NodeChoices, Search
+from .params import choice_param, integer_param, number_param, optional_number_param
+
+#: ``identification``'s choices (see the module doc)
+IDENTIFICATIONS = ("path", "distance")
+#: ``fallback``'s choices (see :func:`cslearn.tree.follow`)
+FALLBACKS = ("unknown", "nearest")
 
 
-class CSID3(Learner):
+def _empty() -> IntArray:
+    return np.zeros(0, dtype=np.int64)
+
+
+@dataclass
+class TreeNotes(Notes):
+    """CS-ID3's notes on one object: the node of the tree being built for it (what
+    :meth:`CSID3.identify` returns), and what it keeps from step to step.
+
+    Attributes:
+        idx: the examples at the node, of the classes not excluded.
+        idx_all: the node's examples of every class (None: a nearest match, no node).
+        cand: the feature columns not tested on the path.
+        leaf: the node is a fallback leaf (no branch matched).
+        step: the node's decision once predicted (a class, or a feature to test).
+        path: the node's (column, branch code) pairs.
+        nearest: matching by the nearest value from now on (Table 6, step 3f).
+        excluded: the failed classes the path was started for (None: not started).
+        consistent, consistent_cols: ``identification="distance"``: the examples
+            consistent with the known values, and the columns already applied.
+        useful: the features a fuller example measures (:func:`useful_features`).
+        path_cost_rows: the lookahead's ``cost_after`` rows for this object.
+    """
+
+    idx: IntArray = field(default_factory=_empty)
+    idx_all: IntArray | None = None
+    cand: IntArray = field(default_factory=_empty)
+    leaf: bool = False
+    step: Step | None = None
+    path: Path = ()
+    nearest: bool = False
+    excluded: frozenset[str] | None = None
+    consistent: IntArray | None = None
+    consistent_cols: tuple[int, ...] = ()
+    useful: list[Feature] | None = None
+    path_cost_rows: dict[int, FloatArray] | None = None
+
+
+class CSID3(Learner[TreeNotes, TreeNotes]):
     """CS-ID3. Args: features; ``measure`` (a name of :data:`cslearn.measures.MEASURES`);
     ``c`` the discrimination distance (0; ``inf`` measures every feature); ``fallback``
     ``"unknown"`` or ``"nearest"``; ``tie_tolerance`` the relative score difference
-    under which two features tie and the one declared first wins; ``identify``
+    under which two features tie and the one declared first wins; ``identification``
     ``"path"`` or ``"distance"`` (see the module doc); ``lookahead`` (0: greedy),
-    ``lookahead_beam`` and ``error_cost`` (None) as the module doc says."""
+    ``lookahead_beam`` and ``error_cost`` (None) as the module doc says.
+
+    Every parameter is stored under its own name; :attr:`measure_fn` is the function
+    ``measure`` names."""
 
     name = "cs-id3"
     CACHE_MIN = 64  # nodes with fewer examples are counted directly
     REEVALUATE = 0.05  # lookahead: a node's choice is searched again after 5 % more examples
-    PARAMS = (
-        "measure",
-        "c",
-        "fallback",
-        "tie_tolerance",
-        "identify",
-        "lookahead",
-        "lookahead_beam",
-        "error_cost",
-    )
 
     def __init__(
         self,
@@ -103,46 +151,47 @@ class CSID3(Learner):
         c: float = 0.0,
         fallback: str = "unknown",
         tie_tolerance: float = TIE_TOLERANCE,
-        identify: str = "path",
+        identification: str = "path",
         lookahead: int = 0,
         lookahead_beam: int = DEFAULT_BEAM,
         error_cost: float | None = None,
     ):
         super().__init__(features)
-        self._init_selection(lookahead, lookahead_beam, error_cost)
-        if identify not in ("path", "distance"):
-            raise ValueError(f"identify must be 'path' or 'distance', not {identify!r}")
-        self.identify_mode = identify
+        self.lookahead = integer_param("lookahead", lookahead, 0, MAX_LOOKAHEAD)
+        self.lookahead_beam = integer_param("lookahead_beam", lookahead_beam, 1, 64)
+        self.error_cost = optional_number_param("error_cost", error_cost, "cost of an error")
+        self.identification = choice_param("identification", identification, IDENTIFICATIONS)
         self.tie_tolerance = number_param(
             "tie_tolerance", tie_tolerance, 0.0, 1.0, meaning="relative score difference"
         )
-        if fallback not in ("unknown", "nearest"):
-            raise ValueError(f"fallback must be 'unknown' or 'nearest', not {fallback!r}")
-        self.measure_name = measure
-        self.measure = get_measure(measure)
+        self.fallback = choice_param("fallback", fallback, FALLBACKS)
+        if not isinstance(measure, str):
+            raise InvalidTypeError(f"measure must be one of {', '.join(MEASURES)}, not {measure!r}")
+        self.measure = measure
+        self.measure_fn: Measure = get_measure(measure)
         self.c = number_param("c", c, allow_inf=True, meaning="discrimination distance")
-        self.fallback = fallback
         self._tree_cache: tuple[int, Node] | None = None
         # path -> column tested there last time; a test is kept unless another is clearly
         # better (see cslearn.measures.choose), so the tree can converge.
-        self.memory: dict[tuple, int] = {}
+        self.memory: dict[Path, int] = {}
         self.counts = CountCache(self.library)
+        self.choices = NodeChoices(self, self.REEVALUATE)
 
     # ---- the five functions -----------------------------------------------------------------
-    def start(self, state: ObjectState) -> None:
-        state.notes.clear()
+    def new_notes(self) -> TreeNotes:
+        return TreeNotes()
 
-    def identify(self, state: ObjectState) -> dict:
-        if self.identify_mode == "distance":
+    def identify(self, state: ObjectState[TreeNotes]) -> TreeNotes:
+        if self.identification == "distance":
             return self._identify_by_distance(state)
         notes = state.notes
-        if notes.get("excluded") != state.excluded:
+        if notes.excluded != state.excluded:
             # (Re)start at the root: after a failure, over the other classes only (Table 6, 4).
-            notes.update(excluded=state.excluded, nearest=False)
+            notes.excluded, notes.nearest = state.excluded, False
             self._to_root(state)
         return notes
 
-    def _identify_by_distance(self, state: ObjectState) -> dict:
+    def _identify_by_distance(self, state: ObjectState[TreeNotes]) -> TreeNotes:
         """The framework's identification with d = 0 (section 2, Table 2): the examples at
         the least distance from every value known of the new object -- the ones consistent
         with all of them (distance 0) when there are any, else the best matched (Table 6,
@@ -157,15 +206,16 @@ class CSID3(Learner):
         # a path over the known (feature, value code) pairs, in any order. Kept from step
         # to step (it only shrinks as values become known); the pair set keys the count
         # cache (failed classes masked when read) and the test memory.
-        consistent, done = notes.get("consistent"), notes.get("consistent_cols", ())
+        consistent, done = notes.consistent, notes.consistent_cols
         if consistent is None:
             consistent = np.arange(len(lib))
         for j, code in zip(known.tolist(), codes.tolist()):
             if j not in done:
                 consistent = consistent[lib.codes[consistent, j] == code]
-        notes.update(consistent=consistent, consistent_cols=tuple(known.tolist()))
+        notes.consistent, notes.consistent_cols = consistent, tuple(known.tolist())
         idx = lib.indices_without(state.excluded, consistent)
-        idx_all, nearest = consistent, False
+        idx_all: IntArray | None = consistent
+        nearest = False
         if not idx.size:  # none consistent: the best matched
             idx = lib.indices_without(state.excluded)
             if idx.size and values:
@@ -176,35 +226,34 @@ class CSID3(Learner):
         # Features asked for but not given (a probe may not know one) are not asked again.
         asked = [lib.index[k] for k in state.tried if k in lib.index]
         cand = np.setdiff1d(np.arange(len(self.features)), np.union1d(known, asked))
-        key = tuple(zip(known.tolist(), codes.tolist()))
-        notes.update(
-            idx=idx, idx_all=idx_all, cand=cand, leaf=False, step=None, path=key, nearest=nearest
-        )
+        notes.idx, notes.idx_all, notes.cand = idx, idx_all, cand
+        notes.leaf, notes.step, notes.nearest = False, None, nearest
+        notes.path = tuple(zip(known.tolist(), codes.tolist()))
         return notes
 
-    def _to_root(self, state: ObjectState) -> None:
+    def _to_root(self, state: ObjectState[TreeNotes]) -> None:
         """Start the path at the root, over the examples of the classes not excluded."""
-        state.notes.update(
-            idx=self.library.indices_without(state.excluded),
-            idx_all=np.arange(len(self.library)),
-            cand=np.arange(len(self.features)),
-            leaf=False,
-            step=None,
-            path=(),
-        )
+        notes = state.notes
+        notes.idx = self.library.indices_without(state.excluded)
+        notes.idx_all = np.arange(len(self.library))
+        notes.cand = np.arange(len(self.features))
+        if state.unavailable:  # measured before, nothing to learn from asking again
+            gone = [self.library.index[k] for k in state.unavailable if k in self.library.index]
+            notes.cand = np.setdiff1d(notes.cand, gone)
+        notes.leaf, notes.step, notes.path = False, None, ()
 
-    def predict(self, state: ObjectState, node: dict) -> str | None:
-        if node["leaf"]:
-            return majority(self.library, node["idx"])
-        cand = node["cand"]
+    def predict(self, state: ObjectState[TreeNotes], node: TreeNotes) -> str | None:
+        if node.leaf:
+            return majority(self.library, node.idx)
+        cand = node.cand
 
-        def costs(positive: np.ndarray) -> np.ndarray:
+        def costs(positive: BoolArray) -> FloatArray:
             # Asked now (costs depend on state), and only for features that could be chosen.
             return np.array([state.cost(self.features[j].name) for j in cand[positive]], float)
 
         # After a failure the library differs (classes excluded), and a nearest-match path
         # is not the tree's: no memory of tests there.
-        remember = not state.excluded and not node["nearest"]
+        remember = not state.excluded and not node.nearest
         memory = self.memory if remember else {}
         lib = self.library
         keep = None
@@ -213,66 +262,62 @@ class CSID3(Learner):
         if self.counts.library is not lib:  # the library object was replaced
             self.counts = CountCache(lib)
         g = None
-        if node["idx"].size > self.CACHE_MIN and cand.size and node["idx_all"] is not None:
-            table = self.counts.get(node["path"], node["idx_all"])
+        if node.idx.size > self.CACHE_MIN and cand.size and node.idx_all is not None:
+            table = self.counts.get(node.path, node.idx_all)
             g = gains_from_counts(table, cand, keep)
         chooser = self._lazy_chooser(state, node, keep) if self.searching else None
         step = node_step(
             lib,
-            node["idx"],
+            node.idx,
             cand,
-            self.measure,
+            self.measure_fn,
             costs,
             self.tie_tolerance,
-            memory.get(node["path"]),
+            memory.get(node.path),
             g,
             chooser=chooser,
         )
         if step.feature is not None and remember:
-            self.memory[node["path"]] = step.feature
-        node["step"] = step
+            self.memory[node.path] = step.feature
+        node.step = step
         return step.label if step.feature is None else None
 
-    def select(self, state: ObjectState, node: dict) -> str | None:
-        step = node.get("step")
+    def select(self, state: ObjectState[TreeNotes], node: TreeNotes) -> str | None:
+        step = node.step
         if step is None or step.feature is None:
             return None
         return self.features[step.feature].name
 
-    def measured(self, state: ObjectState, feature: str) -> None:
+    def measured(self, state: ObjectState[TreeNotes], feature: str) -> None:
         node = state.notes
-        if self.identify_mode == "distance":
+        if self.identification == "distance":
             return  # identification starts again from every known value
         col = self.library.index[feature]
         value = state.values.get(feature)
-        went = follow(self.library, node["idx"], col, value, self.fallback)
-        if went.nearest and not node["nearest"]:
+        went = follow(self.library, node.idx, col, value, self.fallback)
+        if went.nearest and not node.nearest:
             # Table 6, step 3f: no saved description matches within the expected error.
             # Go back to step 2 matching by nearest value from now on; the features
             # measured so far cost 0, so the path is re-selected from them first.
-            node["nearest"] = True
+            node.nearest = True
             self._to_root(state)
             return
-        idx_all = node["idx_all"]
-        if not went.leaf:
+        idx_all = node.idx_all
+        if not went.leaf and idx_all is not None:
             idx_all = idx_all[self.library.codes[idx_all, col] == went.code]
-        node.update(
-            idx=went.idx,
-            idx_all=idx_all,
-            cand=node["cand"][node["cand"] != col],
-            leaf=went.leaf,
-            step=None,
-            path=node["path"] + ((col, went.code),),
-        )
+        node.idx, node.idx_all = went.idx, idx_all
+        node.cand = node.cand[node.cand != col]
+        node.leaf, node.step = went.leaf, None
+        node.path = node.path + ((col, -1 if went.code is None else went.code),)
 
-    def discriminate(self, state: ObjectState, error: bool) -> str | None:
+    def discriminate(self, state: ObjectState[TreeNotes], error: bool) -> str | None:
         if np.isinf(self.c):
             return state.next_of_all(self.features)  # c = infinity: every feature
         if not self.conflicting(state).size:
             return self._fuller_example(state, error)
         return state.cheapest(self.features)
 
-    def update(self, state: ObjectState, error: bool) -> bool:
+    def update(self, state: ObjectState[TreeNotes], error: bool) -> bool:
         self.library.add(self.new_example(state))
         self.counts.added()
         return True
@@ -281,7 +326,7 @@ class CSID3(Learner):
         return signature(self.tree())
 
     # ---- helpers ------------------------------------------------------------------------------
-    def conflicting(self, state: ObjectState) -> np.ndarray:
+    def conflicting(self, state: ObjectState[TreeNotes]) -> IntArray:
         """Saved examples of another class within distance ``c`` of the new example.
 
         The distance is taken over the new example's features, with 0.5 where the saved
@@ -303,7 +348,8 @@ class CSID3(Learner):
             return other
         _, diff = lib.differences(values, other)
         dist = np.sqrt((diff**2).sum(axis=1))
-        return other[dist <= self.c + 1e-9]
+        near: IntArray = other[dist <= self.c + 1e-9]
+        return near
 
     def tree(self) -> Node:
         """The full tree this learner would build from its library (base feature costs)."""
@@ -312,130 +358,81 @@ class CSID3(Learner):
                 self.library.version,
                 build_tree(
                     self.library,
-                    self.measure,
+                    self.measure_fn,
                     tolerance=self.tie_tolerance,
                     memory=self.memory,
-                    chooser_for=self._tree_chooser if self.searching else None,
+                    chooser_for=self.choices.tree_chooser if self.searching else None,
                 ),
             )
         return self._tree_cache[1]
 
     # ---- selection options: lookahead and error cost (see the module doc) ---------------------
-    def _init_selection(self, lookahead, beam, error_cost) -> None:
-        self.lookahead, self.lookahead_beam = check_lookahead(lookahead, beam)
-        self.error_cost = check_error_cost(error_cost)
-        self._search = None  # made on first use (make_search), for this library
-        self._mates = group_mates(self.features)
-        self._choices: dict[tuple, tuple] = {}  # node -> lookahead choice (see _cached)
-
     @property
     def searching(self) -> bool:
         """Whether a search (:meth:`make_search`) chooses the tests instead of the measure."""
         return bool(self.lookahead)
 
-    def make_search(self, library: Library):
-        """The search that chooses tests when :attr:`searching`: the lookahead here; the
-        learners of :mod:`cslearn.learners.classic` give their own (an object with the
-        library as ``library`` and :meth:`Lookahead.choose`'s signature)."""
+    def make_search(self, library: Library) -> Search:
+        """The search that chooses tests when :attr:`searching`: the lookahead here (a
+        subclass may give its own: an object with the library as ``library`` and
+        :meth:`Lookahead.choose`'s signature)."""
         return Lookahead(library, self.lookahead, self.lookahead_beam)
 
-    def _cached(self, key_path, idx, preferred, costs: np.ndarray, decide):
-        """A node's lookahead choice, kept while its examples grew by at most
-        :data:`REEVALUATE` (relative) since it was made, with the same costs.
-
-        Examples are only ever added, so a node's set grows; re-running the search for
-        every new example would cost a search per node per object, for estimates that
-        move by 1/n. A node whose set shrank (classes excluded), was renumbered (numeric
-        merges) or grew beyond the margin is searched again.
-        """
-        lib = self.library
-        if self._search is None or self._search.library is not lib:
-            self._search = self.make_search(lib)
-            self._choices.clear()
-        key = (key_path, preferred, costs.tobytes())
-        hit = self._choices.get(key)
-        if hit is not None:
-            layout, first, size, pos = hit
-            n = idx.size
-            if (
-                layout == lib.layout
-                and first == int(idx[0])
-                and size <= n <= size * (1.0 + self.REEVALUATE)
-            ):
-                return pos
-        if len(self._choices) > 50_000:
-            self._choices.clear()
-        pos = decide()
-        self._choices[key] = (lib.layout, int(idx[0]), idx.size, pos)
-        return pos
-
-    def _lazy_chooser(self, state: ObjectState, node: dict, classes):
+    def _lazy_chooser(
+        self, state: ObjectState[TreeNotes], node: TreeNotes, classes: BoolArray | None
+    ) -> Chooser:
         """The lookahead choice at the object's node, with the probe's costs now
         (``classes``: the mask of classes not excluded, None for all)."""
-        cand = node["cand"]
         now = np.full(len(self.features), np.inf)
-        for j in cand.tolist():
+        for j in node.cand.tolist():
             now[j] = state.cost(self.features[j].name)
         after = getattr(state.probe, "cost_after", None)
-        rows = state.notes.setdefault("path_cost_rows", {}) if after is not None else None
+        rows = None
+        if after is not None:
+            if state.notes.path_cost_rows is None:
+                state.notes.path_cost_rows = {}
+            rows = state.notes.path_cost_rows
         costs = PathCosts(self.features, now, after, rows)
-        path = None if node["nearest"] else node["path"]
-        return self._chooser(("lazy", node["path"]), now, costs, path, classes)
+        path = None if node.nearest else node.path
+        return self.choices.chooser(("lazy", node.path), now, costs, path, classes)
 
-    def _greedy(self, g, costs: PathCosts, candidates, pref):
-        """The paper's choice (the measure, I^2/C) where the lookahead has no significant
-        gain to work with."""
-        return lambda: choose(g, costs.now[candidates], self.measure, self.tie_tolerance, pref)
-
-    def _tree_chooser(self, path: tuple, node_costs: np.ndarray):
-        """The lookahead choice at a node of the full tree (base costs; a group on the path
-        is paid)."""
-        now = np.asarray(node_costs, float)
-        if path:
-            paid = self._mates[[c for c, _ in path]].any(axis=0)
-            now = np.where(paid, 0.0, now)
-        return self._chooser(("tree", path), now, PathCosts(self.features, now), path)
-
-    def _chooser(self, key: tuple, now: np.ndarray, costs: PathCosts, path=None, classes=None):
-        """The choice function a tree step calls: the lookahead's choice under ``costs``,
-        memoised under ``key`` (see :meth:`_cached`), greedy where it finds no gain."""
-
-        def chooser(idx, candidates, g, pref):
-            return self._cached(
-                key,
-                idx,
-                pref,
-                now[candidates],
-                lambda: self._search.choose(
-                    idx,
-                    candidates,
-                    costs,
-                    g,
-                    pref,
-                    fallback=self._greedy(g, costs, candidates, pref),
-                    path=path,
-                    classes=classes,
-                ),
-            )
-
-        return chooser
-
-    def _fuller_example(self, state: ObjectState, error: bool) -> str | None:
+    def _fuller_example(self, state: ObjectState[TreeNotes], error: bool) -> str | None:
         if self.error_cost is None or not error:
             return None
-        useful = state.notes.get("useful")
+        useful = state.notes.useful
         if useful is None:
-            useful = state.notes["useful"] = useful_features(self.library)
+            useful = state.notes.useful = useful_features(self.library)
         return fuller_example(state, self.features, self.error_cost, error, useful)
 
 
 class CSID3Lookahead(CSID3):
     """CS-ID3 with ``lookahead = 2`` by default: a name of its own (``cs-id3-la``) so that
     one scenario can run it beside the greedy CS-ID3 on the same objects. Same options as
-    CS-ID3 (a robot scenario gives it the robot's ``identify = "distance"`` and
+    CS-ID3 (a robot scenario gives it the robot's ``identification = "distance"`` and
     ``fallback = "nearest"`` in ``[params.cs-id3-la]``)."""
 
     name = "cs-id3-la"
 
-    def __init__(self, features: Sequence[Feature], lookahead: int = 2, **options):
-        super().__init__(features, lookahead=lookahead, **options)
+    def __init__(
+        self,
+        features: Sequence[Feature],
+        measure: str = "i2/c",
+        c: float = 0.0,
+        fallback: str = "unknown",
+        tie_tolerance: float = TIE_TOLERANCE,
+        identification: str = "path",
+        lookahead: int = 2,
+        lookahead_beam: int = DEFAULT_BEAM,
+        error_cost: float | None = None,
+    ):
+        super().__init__(
+            features,
+            measure=measure,
+            c=c,
+            fallback=fallback,
+            tie_tolerance=tie_tolerance,
+            identification=identification,
+            lookahead=lookahead,
+            lookahead_beam=lookahead_beam,
+            error_cost=error_cost,
+        )

@@ -231,10 +231,9 @@ class CSOpt(CSID3):
     tree over the library. Args: ``max_work`` the work bound per decision (cells
     counted); ``error_cost`` E (None: leaves cost nothing, the tree is the cheapest
     correct one over the rules; a number: total cost, leaves may stop early); ``c``,
-    ``fallback``, ``tie_tolerance``, ``identify`` as CS-ID3's."""
+    ``fallback``, ``tie_tolerance``, ``identification`` as CS-ID3's."""
 
     name = "cs-opt"
-    PARAMS = ("max_work", "error_cost", "c", "fallback", "tie_tolerance", "identify")
 
     def __init__(
         self,
@@ -244,14 +243,14 @@ class CSOpt(CSID3):
         c: float = 0.0,
         fallback: str = "unknown",
         tie_tolerance: float = TIE_TOLERANCE,
-        identify: str = "path",
+        identification: str = "path",
     ):
         super().__init__(
             features,
             c=c,
             fallback=fallback,
             tie_tolerance=tie_tolerance,
-            identify=identify,
+            identification=identification,
             error_cost=error_cost,
         )
         self.max_work = number_param("max_work", max_work, 1.0, meaning="cells per decision")

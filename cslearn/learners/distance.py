@@ -9,30 +9,28 @@ but the new one does not contributes 0 to the lower bound and 1 to the upper bou
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Collection, Hashable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..features import Value
-from ..framework import Learner, ObjectState
-from ..library import Library
+from ..framework import IdentT, Learner, NotesT, ObjectState
+from ..library import BoolArray, FloatArray, IntArray, Library
 
 
 @dataclass(frozen=True)
 class Distances:
     """Squared distances of the examples ``idx`` to the new example, with bounds."""
 
-    idx: np.ndarray
-    now: np.ndarray  # with 0.5 for unknowns
-    low: np.ndarray  # lower bound once the new object's missing features are measured
-    high: np.ndarray  # upper bound
-    missing: (
-        np.ndarray | None
-    )  # bool (examples x features): known in the example, not in the new one
+    idx: IntArray
+    now: FloatArray  # with 0.5 for unknowns
+    low: FloatArray  # lower bound once the new object's missing features are measured
+    high: FloatArray  # upper bound
+    missing: BoolArray | None  # (examples x features): known in the example, not in the new one
 
 
-def distances(library: Library, idx: np.ndarray, values: Mapping[str, Value]) -> Distances:
+def distances(library: Library, idx: IntArray, values: Mapping[str, Value]) -> Distances:
     values = {k: v for k, v in values.items() if k in library.index}
     cols, diff = library.differences(values, idx)
     shared = (diff**2).sum(axis=1)
@@ -58,6 +56,7 @@ class IncrementalDistances:
         self.shared = np.zeros(len(library))
         self.n_missing = (library.codes >= 0).sum(axis=1).astype(float)
         self.known_mask = np.zeros(len(library.features), bool)
+        self.gone: BoolArray | None = None  # unavailable on the new object
 
     def update(self, values: Mapping[str, Value]) -> None:
         lib = self.library
@@ -70,19 +69,31 @@ class IncrementalDistances:
             self.shared += lib.column_difference(name, value) ** 2
             self.n_missing -= lib.codes[:, j] >= 0
 
-    def view(self, idx: np.ndarray) -> Distances:
+    def view(self, idx: IntArray) -> Distances:
         """Squared distances of the examples ``idx``; ``missing`` is computed lazily by rows."""
         shared, nm = self.shared[idx], self.n_missing[idx]
         return Distances(
             idx=idx, now=shared + 0.25 * nm, low=shared, high=shared + nm, missing=None
         )
 
-    def missing_rows(self, rows: np.ndarray) -> np.ndarray:
-        """Bool (len(rows) x features): known in the example, not in the new one."""
-        return (self.library.codes[rows] >= 0) & ~self.known_mask[None, :]
+    def missing_rows(self, rows: IntArray) -> BoolArray:
+        """Bool (len(rows) x features): known in the example, not in the new one, and not
+        unavailable on it (see :meth:`unavailable`)."""
+        out: BoolArray = (self.library.codes[rows] >= 0) & ~self.known_mask[None, :]
+        if self.gone is not None:
+            out &= ~self.gone[None, :]
+        return out
+
+    def unavailable(self, names: Collection[str]) -> None:
+        """Features the new object cannot be measured for: never missing, so never chosen
+        (their distance terms stay those of unknowns)."""
+        lib = self.library
+        if names:
+            self.gone = np.zeros(len(lib.features), bool)
+            self.gone[[lib.index[n] for n in names if n in lib.index]] = True
 
 
-def nearest_class(library: Library, idx: np.ndarray, dist: np.ndarray) -> str | None:
+def nearest_class(library: Library, idx: IntArray, dist: FloatArray) -> str | None:
     """Class of the nearest examples; ties: most common among them, then alphabetical."""
     if idx.size == 0:
         return None
@@ -91,17 +102,17 @@ def nearest_class(library: Library, idx: np.ndarray, dist: np.ndarray) -> str | 
     return min(library.classes[k] for k in np.flatnonzero(counts == counts.max()))
 
 
-class InstanceLearner(Learner):
+class InstanceLearner(Learner[NotesT, IdentT]):
     """Library updating shared by IBL and CS-IBL: save only mispredicted examples.
 
     The description compared for convergence is the library; it only grows, so its size
     identifies it.
     """
 
-    def update(self, state: ObjectState, error: bool) -> bool:
+    def update(self, state: ObjectState[NotesT], error: bool) -> bool:
         if error:
             self.library.add(self.new_example(state))
         return error
 
-    def description(self):
+    def description(self) -> Hashable:
         return len(self.library)

@@ -43,11 +43,10 @@ class EG2Measure:
 
 class EG2(CSID3):
     """EG2: CS-ID3's loop with Núñez's ICF as the measure. Args: ``omega`` the cost
-    bias in [0, 1]; ``c``, ``fallback``, ``tie_tolerance``, ``identify`` and
+    bias in [0, 1]; ``c``, ``fallback``, ``tie_tolerance``, ``identification`` and
     ``error_cost`` as CS-ID3's."""
 
     name = "eg2"
-    PARAMS = ("omega", "c", "fallback", "tie_tolerance", "identify", "error_cost")
 
     def __init__(
         self,
@@ -56,7 +55,7 @@ class EG2(CSID3):
         c: float = 0.0,
         fallback: str = "unknown",
         tie_tolerance: float = TIE_TOLERANCE,
-        identify: str = "path",
+        identification: str = "path",
         error_cost: float | None = None,
     ):
         super().__init__(
@@ -65,9 +64,8 @@ class EG2(CSID3):
             c=c,
             fallback=fallback,
             tie_tolerance=tie_tolerance,
-            identify=identify,
+            identification=identification,
             error_cost=error_cost,
         )
         self.omega = number_param("omega", omega, 0.0, 1.0, meaning="EG2's cost bias")
-        self.measure = EG2Measure(self.omega)
-        self.measure_name = f"eg2(omega={self.omega:g})"
+        self.measure_fn = EG2Measure(self.omega)

@@ -7,27 +7,30 @@ and saves only the examples it mispredicted.
 
 from __future__ import annotations
 
-from ..framework import ObjectState
+from ..framework import Notes, ObjectState
+from ..library import IntArray
 from .distance import InstanceLearner, distances, nearest_class
 
 
-class IBL(InstanceLearner):
+class IBL(InstanceLearner[Notes, IntArray]):
     """IBL over the learner's features (no parameters)."""
 
     name = "ibl"
-    PARAMS = ()
 
-    def identify(self, state: ObjectState):
+    def new_notes(self) -> Notes:
+        return Notes()
+
+    def identify(self, state: ObjectState[Notes]) -> IntArray:
         return self.library.indices_without(state.excluded)
 
-    def predict(self, state: ObjectState, idx) -> str | None:
+    def predict(self, state: ObjectState[Notes], idx: IntArray) -> str | None:
         if state.untried(self.features):
             return None  # measure everything first
         d = distances(self.library, idx, state.values)
         return nearest_class(self.library, idx, d.now)
 
-    def select(self, state: ObjectState, idx) -> str | None:
+    def select(self, state: ObjectState[Notes], idx: IntArray) -> str | None:
         return state.next_of_all(self.features)
 
-    def discriminate(self, state: ObjectState, error: bool) -> str | None:
+    def discriminate(self, state: ObjectState[Notes], error: bool) -> str | None:
         return None  # every feature is known already

@@ -97,19 +97,9 @@ class ICET(CSID3):
     """ICET. Args: ``population`` and ``generations`` of the genetic search, ``seed`` of
     its draws, ``error_cost`` E of its fitness (default 1000; it also drives the fuller
     example after an error and the reported total cost); ``c``, ``fallback``,
-    ``tie_tolerance``, ``identify`` as CS-ID3's."""
+    ``tie_tolerance``, ``identification`` as CS-ID3's."""
 
     name = "icet"
-    PARAMS = (
-        "population",
-        "generations",
-        "seed",
-        "error_cost",
-        "c",
-        "fallback",
-        "tie_tolerance",
-        "identify",
-    )
 
     def __init__(
         self,
@@ -121,14 +111,14 @@ class ICET(CSID3):
         c: float = 0.0,
         fallback: str = "unknown",
         tie_tolerance: float = TIE_TOLERANCE,
-        identify: str = "path",
+        identification: str = "path",
     ):
         super().__init__(
             features,
             c=c,
             fallback=fallback,
             tie_tolerance=tie_tolerance,
-            identify=identify,
+            identification=identification,
             error_cost=error_cost,
         )
         self.population = integer_param("population", population, 2, 1000)

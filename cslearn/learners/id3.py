@@ -20,7 +20,6 @@ class ID3(CSID3):
     """ID3: ``measure="i"``, ``c=inf``; the same options as CS-ID3 otherwise."""
 
     name = "id3"
-    PARAMS = ("fallback", "tie_tolerance")
 
     def __init__(
         self,

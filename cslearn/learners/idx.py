@@ -112,10 +112,9 @@ class NortonSearch:
 class IDX(CSID3):
     """IDX: CS-ID3's loop choosing by ΔI / C with ``depth`` tests of lookahead (1: the
     greedy ratio) and ``beam`` candidates expanded per level; ``c``, ``fallback``,
-    ``tie_tolerance``, ``identify`` and ``error_cost`` as CS-ID3's."""
+    ``tie_tolerance``, ``identification`` and ``error_cost`` as CS-ID3's."""
 
     name = "idx"
-    PARAMS = ("depth", "beam", "c", "fallback", "tie_tolerance", "identify", "error_cost")
 
     def __init__(
         self,
@@ -125,7 +124,7 @@ class IDX(CSID3):
         c: float = 0.0,
         fallback: str = "unknown",
         tie_tolerance: float = TIE_TOLERANCE,
-        identify: str = "path",
+        identification: str = "path",
         error_cost: float | None = None,
     ):
         super().__init__(
@@ -134,7 +133,7 @@ class IDX(CSID3):
             c=c,
             fallback=fallback,
             tie_tolerance=tie_tolerance,
-            identify=identify,
+            identification=identification,
             error_cost=error_cost,
         )
         self.depth = integer_param("depth", depth, 1, MAX_DEPTH, meaning="lookahead tests")

@@ -108,11 +108,10 @@ class MinCostSearch:
 
 class MinCost(CSID3):
     """The minimum total cost tree: ``error_cost`` E (default 1000) is what one
-    misclassification costs; ``c``, ``fallback``, ``tie_tolerance`` and ``identify`` as
+    misclassification costs; ``c``, ``fallback``, ``tie_tolerance`` and ``identification`` as
     CS-ID3's."""
 
     name = "mincost"
-    PARAMS = ("error_cost", "c", "fallback", "tie_tolerance", "identify")
 
     def __init__(
         self,
@@ -121,14 +120,14 @@ class MinCost(CSID3):
         c: float = 0.0,
         fallback: str = "unknown",
         tie_tolerance: float = TIE_TOLERANCE,
-        identify: str = "path",
+        identification: str = "path",
     ):
         super().__init__(
             features,
             c=c,
             fallback=fallback,
             tie_tolerance=tie_tolerance,
-            identify=identify,
+            identification=identification,
             error_cost=error_cost,
         )
         if self.error_cost is None:  # the check lets None through; this learner needs E

@@ -7,12 +7,14 @@ from __future__ import annotations
 
 import math
 
-from ..errors import InvalidValueError
+import numpy as np
+
+from ..errors import InvalidTypeError, InvalidValueError
 
 
 def number_param(
     name: str,
-    value,
+    value: object,
     minimum: float = 0.0,
     maximum: float = math.inf,
     allow_inf: bool = False,
@@ -29,7 +31,7 @@ def number_param(
     """
     what = f" ({meaning})" if meaning else ""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise InvalidValueError(f"{name}{what} must be a number, not {value!r}")
+        raise InvalidTypeError(f"{name}{what} must be a number, not {value!r}")
     try:
         x = float(value)
     except OverflowError:
@@ -43,13 +45,32 @@ def number_param(
     return x
 
 
+def choice_param(name: str, value: object, choices: tuple[str, ...]) -> str:
+    """``value`` when it is one of ``choices``, else :class:`InvalidValueError` naming
+    ``name`` and the choices (:class:`InvalidTypeError` for a value that is not a string)."""
+    listed = " or ".join(repr(c) for c in choices)
+    if not isinstance(value, str):
+        raise InvalidTypeError(f"{name} must be {listed}, not {value!r}")
+    if value not in choices:
+        raise InvalidValueError(f"{name} must be {listed}, not {value!r}")
+    return value
+
+
 def integer_param(name: str, value: object, minimum: int, maximum: int, meaning: str = "") -> int:
-    """``value`` as an int in ``[minimum, maximum]``, or :class:`InvalidValueError`
-    naming ``name`` (a float with a fraction, a bool or a string is refused)."""
-    x = number_param(name, value, minimum, maximum, meaning=meaning)
-    if int(x) != x:
-        what = f" ({meaning})" if meaning else ""
-        raise InvalidValueError(
-            f"{name}{what} must be an integer {minimum}..{maximum}, not {value!r}"
-        )
-    return int(x)
+    """``value`` as an int in ``minimum..maximum`` (an integral float is accepted), else
+    :class:`InvalidValueError` naming ``name`` (:class:`InvalidTypeError`: not a number)."""
+    what = f"{name} ({meaning})" if meaning else name
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer)):
+        raise InvalidTypeError(f"{what} must be an integer {minimum}..{maximum}, not {value!r}")
+    if isinstance(value, float) and not (math.isfinite(value) and value.is_integer()):
+        raise InvalidValueError(f"{what} must be an integer {minimum}..{maximum}, not {value!r}")
+    if not minimum <= int(value) <= maximum:
+        raise InvalidValueError(f"{what} must be an integer {minimum}..{maximum}, not {value!r}")
+    return int(value)
+
+
+def optional_number_param(name: str, value: object, meaning: str = "") -> float | None:
+    """None, or ``value`` as a finite number >= 0 (:func:`number_param`)."""
+    if value is None:
+        return None
+    return number_param(name, value, meaning=meaning)

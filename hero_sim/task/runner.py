@@ -62,9 +62,11 @@ from .tree_view import snapshot
 #: Learner parameters the robot task uses unless the scenario's [params] says otherwise:
 #: CS-ID3 identifies by the framework's distance over every known value, the best matched
 #: when none is consistent (Table 6, steps 3d and 3f); ``fallback`` matters only with
-#: ``identify = "path"``, which then follows the nearest branch. A learner built by hand
+#: ``identification = "path"``, which then follows the nearest branch. A learner built by hand
 #: for the robot should take these: ``CSID3(features, **ROBOT_LEARNER_PARAMS["cs-id3"])``.
-ROBOT_LEARNER_PARAMS: dict[str, dict] = {"cs-id3": {"fallback": "nearest", "identify": "distance"}}
+ROBOT_LEARNER_PARAMS: dict[str, dict] = {
+    "cs-id3": {"fallback": "nearest", "identification": "distance"}
+}
 
 
 @dataclass(frozen=True)
@@ -310,7 +312,7 @@ def _tree_snapshot(
     (figure 12); ``no_tree`` titles the snapshot when it keeps none."""
     tree = None
     if hasattr(learner, "tree") and len(learner.library):
-        tree = build_tree(learner.library, learner.measure, cost_fn=p.cost)
+        tree = build_tree(learner.library, learner.measure_fn, cost_fn=p.cost)
     return snapshot(
         tree,
         {f.name: f for f in env.features},

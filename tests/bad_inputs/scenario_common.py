@@ -39,7 +39,7 @@ def cases() -> list[Case]:
         ("cs-id3", "tie_tolerance", 2),
         ("cs-id3", "measure", "gini"),
         ("cs-id3", "fallback", "x"),
-        ("cs-id3", "identify", 1),
+        ("cs-id3", "identification", 1),
         ("ibl", "k", 3),
         ("id3", "c", 1),
     ]:

@@ -152,7 +152,7 @@ def test_cs_id3_reselects_from_the_root_when_nothing_matches():
 
 
 def test_cs_id3_identifying_by_distance_uses_every_known_value():
-    """identify="distance" (the robot's): the examples nearest to everything known of
+    """identification="distance" (the robot's): the examples nearest to everything known of
     the object (Table 1, 2a; Table 2, d = 0), group-mates of the measured feature
     included; none consistent -> the best matched (Table 6, 3f)."""
     from cslearn.framework import run_object
@@ -171,7 +171,7 @@ def test_cs_id3_identifying_by_distance_uses_every_known_value():
     ]
     predicted = {}
     for mode in ("path", "distance"):
-        learner = make_learner("cs-id3", feats, fallback="nearest", identify=mode)
+        learner = make_learner("cs-id3", feats, fallback="nearest", identification=mode)
         for v, c in rows:
             learner.library.add(Example(v, c))
         # Tall like the wraps, deep like the pinches: one scan reveals both.
@@ -184,7 +184,7 @@ def test_cs_id3_identifying_by_distance_uses_every_known_value():
     # nearer (h off by 3 of 10) than the wraps (d off by 5 of 10).
     assert predicted == {"path": "wrap", "distance": "pinch"}
 
-    learner = make_learner("cs-id3", feats, identify="distance")
+    learner = make_learner("cs-id3", feats, identification="distance")
     for v, c in rows:
         learner.library.add(Example(v, c))
     rec = run_object(
@@ -192,7 +192,7 @@ def test_cs_id3_identifying_by_distance_uses_every_known_value():
     )
     assert rec.predicted == "pinch"  # consistent examples exist: exactly those
     with pytest.raises(ValueError, match="'path' or 'distance'"):
-        make_learner("cs-id3", feats, identify="tree")
+        make_learner("cs-id3", feats, identification="tree")
 
 
 def test_cs_id3_by_distance_does_not_ask_again_for_a_value_the_probe_lacks():
@@ -204,7 +204,7 @@ def test_cs_id3_by_distance_does_not_ask_again_for_a_value_the_probe_lacks():
         Feature("b", Kind.NUMERIC, 5.0, error=0.5, high=10),
     ]
     for mode in ("path", "distance"):
-        learner = make_learner("cs-id3", feats, identify=mode, fallback="nearest")
+        learner = make_learner("cs-id3", feats, identification=mode, fallback="nearest")
         for v, c in [({"a": 1, "b": 1}, "X"), ({"a": 5, "b": 5}, "Y")]:
             learner.library.add(Example(v, c))
         rec = run_object(learner, TableProbe(feats, {"b": 1}, "X", ["X", "Y"]))  # no 'a'

@@ -15,7 +15,7 @@ from hero_sim import assets
 def test_every_public_name_resolves():
     for name in hero_sim.__all__:
         assert getattr(hero_sim, name) is not None, name
-    assert hero_sim.ROBOT_LEARNER_PARAMS["cs-id3"]["identify"] == "distance"
+    assert hero_sim.ROBOT_LEARNER_PARAMS["cs-id3"]["identification"] == "distance"
     assert isinstance(hero_sim.__version__, str) and hero_sim.__version__
 
 

@@ -58,8 +58,8 @@ SYN = 'kind = "synthetic"\nconcept = "(A and B) or (C and D)"\n'
         (SYN + "seed = 'x'\n[costs]\nA=1\nB=1\nC=1\nD=1\n", "seed", "integer"),
         (SYN + "[params.cs-ibl]\nk = 1\n[costs]\nA=1\nB=1\nC=1\nD=1\n", "params.cs-ibl.k", "d, c"),
         (
-            SYN + "[params.cs-id3]\nidentify = 'tree'\n[costs]\nA=1\nB=1\nC=1\nD=1\n",
-            "params.cs-id3.identify",
+            SYN + "[params.cs-id3]\nidentification = 'tree'\n[costs]\nA=1\nB=1\nC=1\nD=1\n",
+            "params.cs-id3.identification",
             "'path' or 'distance'",
         ),
         (

@@ -122,7 +122,10 @@ def _write(tmp_path, text):
         ('grasp_costs = "free"', ["grasp_costs", "ignore", "table5"]),
         ("test_passes = 2", ["test_passes", "needs test objects"]),
         ("test_passes = 0", ["test_passes", ">= 1"]),
-        ('params = { cs-id3 = { identify = "tree" } }', ["params.cs-id3", "'path' or 'distance'"]),
+        (
+            'params = { cs-id3 = { identification = "tree" } }',
+            ["params.cs-id3", "'path' or 'distance'"],
+        ),
     ],
 )
 def test_invalid_scenarios_are_rejected_with_exit_status_2(tmp_path, capsys, change, words):
