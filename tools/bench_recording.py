@@ -2,7 +2,7 @@
 
 Feeds a synthetic event stream of a real run's size (default 20 objects x 10 procedures x
 80 pings x 30 rays, plus body frames of 12 bodies for every ping, move step and grasp
-step) to :class:`~hero_sim.recording.rerun.RerunRecorder` and prints events/s, the
+step) to :class:`~hero_sim.recording.writer.RerunRecorder` and prints events/s, the
 recording time per object and per ping, and the file size. The events are built before
 timing, so only the recorder is measured. Compare the time per object with a real run's
 wall time per object (``--real-seconds-per-object``) to get the overhead; the goal is at
@@ -32,8 +32,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from hero_sim import events as ev
-from hero_sim.recording.rerun import RerunRecorder
-from hero_sim.recording.synthetic_events import SyntheticRunSize, synthetic_events
+from hero_sim.recording.writer import RerunRecorder
+from tests.synthetic_events import SyntheticRunSize, synthetic_events
 
 
 def main() -> None:

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from cslearn.runs import RunResult
 from hero_sim import events as ev
-from hero_sim.recording.rerun import RerunRecorder
+from hero_sim.recording.writer import RerunRecorder
 
 
 def record_run(

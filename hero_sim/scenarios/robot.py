@@ -95,7 +95,7 @@ import numpy as np
 
 from cslearn.library import Library
 from hero_sim import results as res
-from hero_sim.recording.rerun import RerunRecorder
+from hero_sim.recording.writer import RerunRecorder
 from hero_sim.reports.robot import format_robot
 from hero_sim.results import ScenarioResult, mean, metrics_block
 from hero_sim.senses.procedures import position_features

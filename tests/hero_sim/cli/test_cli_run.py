@@ -47,7 +47,7 @@ def test_simple_example_document(simple_doc):
 def test_simple_example_is_recorded_object_by_object(simple_doc):
     """The first learner's run (cs-id3) is recorded: one object per trace entry, every
     measurement and every attempt in the log."""
-    from hero_sim.recording.rerun import read_recording
+    from hero_sim.recording.reader import read_recording
 
     rec = read_recording(simple_doc["_rrd"])
     trace = simple_doc["learners"]["cs-id3"]["trace"]

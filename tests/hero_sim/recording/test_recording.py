@@ -10,14 +10,10 @@ from rerun.chunk import RrdReader
 
 from hero_sim import events as ev
 from hero_sim.errors import CSHeroError
-from hero_sim.recording.rerun import (
-    HIT_COLOR,
-    PLOT_SERIES,
-    RerunRecorder,
-    body_entity,
-    read_recording,
-)
-from hero_sim.recording.synthetic_events import ROBOT_BODIES, SyntheticRunSize, synthetic_events
+from hero_sim.recording.layout import HIT_COLOR, PLOT_SERIES, body_entity
+from hero_sim.recording.reader import read_recording
+from hero_sim.recording.writer import RerunRecorder
+from tests.synthetic_events import ROBOT_BODIES, SyntheticRunSize, synthetic_events
 
 SIZE = SyntheticRunSize(
     objects=3, procedures=2, pings=6, rays=8, frames_per_move=3, frames_per_grasp=5, image_size=24
@@ -251,12 +247,12 @@ def test_unwritable_path_and_unreadable_file_raise_cshero_errors(tmp_path):
 KILLED_RUN = """
 import os, sys
 from hero_sim import events as ev
-from hero_sim.recording.rerun import RerunRecorder
-from hero_sim.recording.synthetic_events import SyntheticRunSize, synthetic_events
+from hero_sim.recording.writer import RerunRecorder
+from tests.synthetic_events import SyntheticRunSize, synthetic_events
 recorder = RerunRecorder(sys.argv[1], "synthetic", 0, disk_flush_seconds=0)
 for e in synthetic_events(SyntheticRunSize(objects=4, procedures=1, pings=5, rays=4)):
     recorder(e)
-    if isinstance(e, ev.PingRecord) and e.sim_time > 0 and recorder._obj == 2:
+    if isinstance(e, ev.PingRecord) and e.sim_time > 0 and recorder.object_index == 2:
         os._exit(9)  # killed in the middle of the third object
 """
 

@@ -144,7 +144,7 @@ def test_invalid_scenarios_are_rejected_with_exit_status_2(tmp_path, capsys, cha
 
 
 def test_cli_runs_writes_the_document_and_a_recording(tmp_path, capsys):
-    from hero_sim.recording.rerun import read_recording
+    from hero_sim.recording.reader import read_recording
 
     scen = _write(tmp_path, SMALL.replace('learners = ["cs-id3", "id3"]', 'learners = ["cs-id3"]'))
     out, rrd = tmp_path / "doc.json", tmp_path / "run.rrd"
