@@ -11,7 +11,8 @@ Layers, bottom up (each imports only those below it; an import-linter contract c
 * ``scenarios/`` -- one parse-and-run module per kind, one registry;
 * ``cli/``       -- the ``cshero`` command.
 
-Below them all: ``assets`` (package data), ``units``, ``errors``, ``events``, ``results``.
+Below them all: ``assets`` (package data), ``units``, ``errors``, ``version``, ``events``,
+``results``.
 
 Quick start::
 
@@ -26,7 +27,6 @@ MuJoCo; they load on first use, so ``import hero_sim`` stays light.
 from __future__ import annotations
 
 import importlib
-from importlib.metadata import PackageNotFoundError, version
 from typing import Any
 
 from . import startup  # noqa: F401  (first: pins numpy's and OpenBLAS's kernels before numpy loads)
@@ -34,11 +34,7 @@ from .errors import CSHeroError, OutputError, ScenarioError, SimulationError
 from .results import LearnerSummary, ScenarioResult
 from .scenarios import RunOptions, load_scenario, run_scenario
 from .sweep import SweepOptions
-
-try:
-    __version__ = version("cs-hero")
-except PackageNotFoundError:  # running from a checkout that was never installed
-    __version__ = "0+unknown"
+from .version import __version__
 
 # name -> module of the simulator's public classes, imported on first use (they pull in MuJoCo).
 _LAZY = {

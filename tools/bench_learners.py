@@ -46,6 +46,7 @@ from cslearn.features import Feature, Kind
 from cslearn.framework import run_object
 from cslearn.learners import make_learner
 from cslearn.library import Example
+from cslearn.lookahead import Lookahead
 from cslearn.measures import get_measure
 from cslearn.probe import TableProbe
 from cslearn.tree import build_tree, count_nodes
@@ -182,8 +183,6 @@ class MovingProbe(TimedProbe):
 def lookahead_ms(n, k, objects, rng, warmup=5) -> tuple:
     """(mean ms per search, max ms per search, ms per object, searches, mean CPU ms per
     search, max CPU ms per search) at n examples (wall clock but for the last two)."""
-    from cslearn.lookahead import Lookahead
-
     feats = robot_like_features()
     x, y = make_data(n, feats, rng)
     learner = make_learner(

@@ -22,6 +22,7 @@ printed apart).
 from __future__ import annotations
 
 import argparse
+import subprocess
 import sys
 import tempfile
 import time
@@ -33,6 +34,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from hero_sim import events as ev
 from hero_sim.recording.writer import RerunRecorder
+from hero_sim.scenarios import load_scenario
+from hero_sim.scenarios.robot import execute_run, prepare_knowledge
+from hero_sim.task.runner import plan_runs, run_one
 from tests.synthetic_events import SyntheticRunSize, synthetic_events
 
 
@@ -95,12 +99,6 @@ def main() -> None:
 
 
 def bench_real_run(name: str, repeat: int) -> None:
-    import subprocess
-
-    from hero_sim.scenarios import load_scenario
-    from hero_sim.scenarios.robot import execute_run, prepare_knowledge
-    from hero_sim.task.runner import plan_runs, run_one
-
     scenario = load_scenario(name)
     knowledge = prepare_knowledge(scenario)
     spec = plan_runs(scenario.task(), scenario.learners[:1], scenario.seed, knowledge)[0]

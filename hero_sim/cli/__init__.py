@@ -16,6 +16,7 @@ import argparse
 import sys
 
 from cslearn.errors import CSLearnError
+from hero_sim.version import __version__
 
 from . import grasp_matrix, model_path, plot, run, sense
 
@@ -33,8 +34,6 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="cshero", description="CS-HERO: a cost-sensitive learning robot in MuJoCo"
     )
-    from hero_sim import __version__
-
     parser.add_argument("--version", action="version", version=f"cshero {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name, (module, help_text) in COMMANDS.items():

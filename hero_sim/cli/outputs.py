@@ -6,6 +6,7 @@ same files at once."""
 from __future__ import annotations
 
 import contextlib
+import fcntl
 import os
 import sys
 import tempfile
@@ -75,8 +76,6 @@ def lock_outputs(paths: Iterable[str | Path | None]) -> Iterator[list[Path]]:
     Raises:
         OutputError: another process holds one of the locks; the message names its pid.
     """
-    import fcntl
-
     locks = sorted({lock_path(p).resolve() for p in paths if p is not None and str(p) != STDOUT})
     held: list[int] = []
     try:

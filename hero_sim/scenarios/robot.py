@@ -97,6 +97,7 @@ from cslearn.library import Library
 from hero_sim import results as res
 from hero_sim.recording.writer import RerunRecorder
 from hero_sim.reports.robot import format_robot
+from hero_sim.version import __version__
 from hero_sim.results import ScenarioResult, mean, metrics_block
 from hero_sim.senses.procedures import position_features
 from hero_sim.sweep import (
@@ -445,8 +446,6 @@ def robot_identity(
     """The identity of a robot sweep: a digest of everything that shapes its results --
     the scenario's parsed content (not its name, file or description), the seed, the
     learners, the content of the ``--library`` file and the package version."""
-    from hero_sim import __version__
-
     content = {
         f.name: getattr(scenario, f.name)
         for f in dataclasses.fields(scenario)

@@ -32,6 +32,7 @@ from hero_sim.reports import tables
 from hero_sim.reports.paper import synthetic_statements
 from hero_sim.results import ScenarioResult
 from hero_sim.sweep import run_sweep, sweep_identity_of
+from hero_sim.version import __version__
 
 from .base import (
     MAX_COST,
@@ -227,8 +228,6 @@ def synthetic_identity(scenario: SyntheticScenario, learners: Sequence[str], see
     """The identity of a grid sweep: a digest of the scenario's parsed content (concept,
     runs, window, max_objects, parameters, grid; not its name), the seed, the learners and
     the package version."""
-    from hero_sim import __version__
-
     content = {
         f.name: getattr(scenario, f.name)
         for f in dataclasses.fields(scenario)

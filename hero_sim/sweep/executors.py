@@ -12,18 +12,24 @@ runs go elsewhere):
   optional ``cluster`` extra).
 
 The worker side (:func:`report_objects`, :func:`progress_observer`) is what ``fn`` calls
-to move the sweep's progress bar while a run is under way. Spawned workers import
-:func:`_call` and :func:`_init_worker` from this module by name.
+to move the sweep's progress bar while a run is under way: the run under way and where
+its progress goes are context variables that :func:`_call` sets for the length of one
+run. Spawned workers import :func:`_call` and :func:`_init_worker` from this module by
+name.
 """
 
 from __future__ import annotations
 
+import multiprocessing
 import os
 import sys
 import threading
 import time
 import traceback
 from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from contextvars import ContextVar
 from dataclasses import dataclass
 from typing import Any, Protocol
 
@@ -39,9 +45,25 @@ class SweepRunError(RuntimeError):
 
 
 # ---------------------------------------------------------------------- worker side
-# Set in each worker (or in-process for the serial executor): where object progress goes.
-_progress_sink: Callable[[str, int], None] | None = None
-_current_key: str | None = None
+@dataclass(frozen=True)
+class RunReporter:
+    """Where the run under way reports its finished objects: ``sink(key, done)``."""
+
+    key: str
+    sink: Callable[[str, int], None]
+
+    def objects(self, done: int) -> None:
+        self.sink(self.key, done)
+
+
+# The run under way in this thread, set by `_call` for exactly the length of one run (a
+# context variable: scoped, per thread, never left set after the run).
+_RUN: ContextVar[RunReporter | None] = ContextVar("cshero_sweep_run", default=None)
+# A pool worker's progress sink: set once per worker process by the pool's initializer
+# (a queue to the parent can only reach a worker when the process starts).
+_WORKER_SINK: ContextVar[Callable[[str, int], None] | None] = ContextVar(
+    "cshero_sweep_worker_sink", default=None
+)
 
 
 def report_objects(done: int = 1) -> None:
@@ -50,8 +72,9 @@ def report_objects(done: int = 1) -> None:
     Call it from inside ``fn`` (for instance from an observer of ``ObjectFinished``, see
     :func:`progress_observer`); it is a no-op outside a sweep and on Ray.
     """
-    if _progress_sink is not None and _current_key is not None:
-        _progress_sink(_current_key, done)
+    run = _RUN.get()
+    if run is not None:
+        run.objects(done)
 
 
 def progress_observer(event: Any) -> None:
@@ -61,7 +84,7 @@ def progress_observer(event: Any) -> None:
 
 
 @dataclass(frozen=True)
-class _Failure:
+class RunFailure:
     """A run that raised: carried back as data (some exceptions do not unpickle)."""
 
     key: str
@@ -71,15 +94,18 @@ class _Failure:
     user_error: bool
 
 
-def _call(fn: Callable[[Any], dict], spec: Any) -> tuple[float, Any]:
-    """Run one spec in a worker; returns (wall seconds, result or _Failure)."""
-    global _current_key
-    _current_key = spec.key
+def _call(
+    fn: Callable[[Any], dict], spec: Any, sink: Callable[[str, int], None] | None = None
+) -> tuple[float, Any]:
+    """Run one spec; returns (wall seconds, result or RunFailure). Its finished objects go
+    to ``sink``, else to this worker's sink (none on Ray)."""
+    sink = sink if sink is not None else _WORKER_SINK.get()
+    token = _RUN.set(RunReporter(spec.key, sink) if sink is not None else None)
     start = time.perf_counter()
     try:
         result = fn(spec)
     except Exception as exc:  # every failure goes back to the parent as data
-        result = _Failure(
+        result = RunFailure(
             spec.key,
             type(exc).__name__,
             str(exc),
@@ -87,7 +113,7 @@ def _call(fn: Callable[[Any], dict], spec: Any) -> tuple[float, Any]:
             isinstance(exc, CSLearnError),
         )
     finally:
-        _current_key = None
+        _RUN.reset(token)
     return time.perf_counter() - start, result
 
 
@@ -95,9 +121,9 @@ def _call(fn: Callable[[Any], dict], spec: Any) -> tuple[float, Any]:
 WATCHDOG_SECONDS = 0.5
 
 
-def _init_worker(queue, parent: int | None = None) -> None:
-    global _progress_sink
-    _progress_sink = lambda key, n: queue.put((key, n))  # noqa: E731
+def _init_worker(queue: Any, parent: int | None = None) -> None:
+    """A pool worker's start: its progress goes to ``queue``; it watches its parent."""
+    _WORKER_SINK.set(lambda key, n: queue.put((key, n)))
     if parent is not None:
         threading.Thread(target=_watchdog, args=(parent,), daemon=True).start()
 
@@ -130,14 +156,14 @@ class SerialExecutor:
 
     name = "serial"
 
-    def run(self, fn, specs, on_objects):
-        global _progress_sink
-        previous, _progress_sink = _progress_sink, on_objects
-        try:
-            for i, spec in enumerate(specs):
-                yield i, _call(fn, spec)
-        finally:
-            _progress_sink = previous
+    def run(
+        self,
+        fn: Callable[[Any], dict],
+        specs: Sequence[Any],
+        on_objects: Callable[[str, int], None],
+    ) -> Iterator[tuple[int, tuple[float, Any]]]:
+        for i, spec in enumerate(specs):
+            yield i, _call(fn, spec, on_objects)
 
 
 class ProcessExecutor:
@@ -160,11 +186,12 @@ class ProcessExecutor:
         self.workers = workers or os.cpu_count() or 1
         self.start_method = start_method
 
-    def run(self, fn, specs, on_objects):
-        import multiprocessing
-        from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-        from concurrent.futures.process import BrokenProcessPool
-
+    def run(
+        self,
+        fn: Callable[[Any], dict],
+        specs: Sequence[Any],
+        on_objects: Callable[[str, int], None],
+    ) -> Iterator[tuple[int, tuple[float, Any]]]:
         workers = min(self.workers, len(specs))
         if workers <= 1:
             yield from SerialExecutor().run(fn, specs, on_objects)
@@ -207,7 +234,7 @@ class ProcessExecutor:
             drain.join(timeout=5)
 
 
-def _drain(queue, on_objects) -> None:
+def _drain(queue: Any, on_objects: Callable[[str, int], None]) -> None:
     while (item := queue.get()) is not None:
         on_objects(*item)
 
@@ -237,7 +264,12 @@ class RayExecutor:
         self.address = None if address in (None, "", "local") else address
         self.workers = workers or os.cpu_count() or 1
 
-    def run(self, fn, specs, on_objects):
+    def run(
+        self,
+        fn: Callable[[Any], dict],
+        specs: Sequence[Any],
+        on_objects: Callable[[str, int], None],
+    ) -> Iterator[tuple[int, tuple[float, Any]]]:
         import ray
 
         started_here = not ray.is_initialized()
@@ -262,7 +294,7 @@ class RayExecutor:
                     f"{exc}; check --address (e.g. auto, host:6379, "
                     "ray://host:10001)"
                 ) from exc
-        refs: dict = {}
+        refs: dict[Any, int] = {}
         try:
             task = ray.remote(_call)
             refs = {task.remote(fn, spec): i for i, spec in enumerate(specs)}

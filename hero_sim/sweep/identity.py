@@ -4,7 +4,11 @@ that differs, in words."""
 
 from __future__ import annotations
 
+import dataclasses
+import enum
+import hashlib
 import json
+import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -21,10 +25,6 @@ def sweep_identity(specs: Sequence[Any]) -> dict[str, Any]:
 def canonical(value: Any) -> Any:
     """``value`` as plain JSON data (dataclasses as dicts, tuples as lists, enums as their
     values, non-finite floats as strings), so that equal settings give equal JSON."""
-    import dataclasses
-    import enum
-    import math
-
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         return {f.name: canonical(getattr(value, f.name)) for f in dataclasses.fields(value)}
     if isinstance(value, enum.Enum):
@@ -46,8 +46,6 @@ def sweep_identity_of(settings: Mapping[str, Any]) -> dict[str, Any]:
     Returns ``{"digest": ..., "settings": ...}``: the settings as canonical JSON (kept in
     the header so a refusal can name the first key that differs) and their SHA-256.
     """
-    import hashlib
-
     data = canonical(dict(settings))
     text = json.dumps(data, sort_keys=True, separators=(",", ":"))
     return {"digest": hashlib.sha256(text.encode()).hexdigest()[:16], "settings": data}
@@ -55,8 +53,6 @@ def sweep_identity_of(settings: Mapping[str, Any]) -> dict[str, Any]:
 
 def file_digest(path: str | Path) -> str:
     """SHA-256 of a file's content (a ``--library`` file in a sweep's identity)."""
-    import hashlib
-
     h = hashlib.sha256()
     with open(path, "rb") as f:
         for block in iter(lambda: f.read(1 << 20), b""):

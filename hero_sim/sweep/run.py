@@ -21,10 +21,10 @@ from typing import Any
 
 from hero_sim.errors import CSHeroError
 
-from .executors import ProcessExecutor, RayExecutor, SerialExecutor, SweepRunError, _Failure
+from .executors import ProcessExecutor, RayExecutor, RunFailure, SerialExecutor, SweepRunError
 from .identity import sweep_identity
 from .progress import Progress
-from .stream import _Stream, read_stream
+from .stream import StreamWriter, read_stream
 
 
 def run_sweep(
@@ -80,42 +80,20 @@ def run_sweep(
         resume_from = None
         if resume and path.exists():
             _, stored, resume_from = read_stream(path, identity)
-        stream = _Stream(path, identity, resume_from)
+        stream = StreamWriter(path, identity, resume_from)
     results: dict[str, dict] = {k: row["result"] for k, row in stored.items() if k in keys}
     todo = [s for s in specs if s.key not in results]
-
-    counts = [getattr(s, "n_objects", None) for s in specs]
-    objects_total = sum(counts) if all(isinstance(c, int) for c in counts) and specs else None
-    objects_done = sum(
-        _objects_of(results[s.key], getattr(s, "n_objects", None))
-        for s in specs
-        if s.key in results
-    )
-    bar = Progress(
-        len(specs),
-        len(results),
-        objects_total,
-        objects_done,
-        stream=progress_stream,
-        enabled=progress,
-    )
+    bar = _progress_bar(specs, results, progress, progress_stream)
     runs = executor.run(fn, todo, bar.objects) if todo else iter(())
     try:
         if todo:
             bar.draw(force=True)
             for i, (seconds, result) in runs:
                 spec = todo[i]
-                if isinstance(result, _Failure):
-                    raise _failure_error(result)
-                if stream is not None:
-                    stored_row = stream.append(spec.key, seconds, result)
-                    result = stored_row["result"]
-                else:
-                    result = json.loads(json.dumps(result))
-                results[spec.key] = result
-                bar.run_done(spec.key, _objects_of(result, None, default=None))
+                results[spec.key] = _store(spec, seconds, result, stream)
+                bar.run_done(spec.key, _objects_of(results[spec.key], None, default=None))
                 if on_result is not None:
-                    on_result(spec, result)
+                    on_result(spec, results[spec.key])
     finally:
         # Close the executor's generator now (not when the traceback is freed), so a
         # pool's workers stop as soon as the sweep does.
@@ -126,6 +104,31 @@ def run_sweep(
         if stream is not None:
             stream.close()
     return [results[k] for k in keys]
+
+
+def _progress_bar(
+    specs: Sequence[Any], results: Mapping[str, Any], enabled: bool, stream: Any
+) -> Progress:
+    """The bar of a sweep of ``specs`` of which ``results`` are done already."""
+    counts = [getattr(s, "n_objects", None) for s in specs]
+    objects_total = sum(counts) if all(isinstance(c, int) for c in counts) and specs else None
+    objects_done = sum(
+        _objects_of(results[s.key], getattr(s, "n_objects", None)) or 0
+        for s in specs
+        if s.key in results
+    )
+    return Progress(
+        len(specs), len(results), objects_total, objects_done, stream=stream, enabled=enabled
+    )
+
+
+def _store(spec: Any, seconds: float, result: Any, stream: StreamWriter | None) -> dict:
+    """A finished run's result as stored (the JSON round trip), appended to the stream."""
+    if isinstance(result, RunFailure):
+        raise _failure_error(result)
+    if stream is not None:
+        return stream.append(spec.key, seconds, result)["result"]
+    return json.loads(json.dumps(result))
 
 
 def _objects_of(result: Any, expected: int | None, default: int | None = 0) -> int | None:
@@ -139,7 +142,7 @@ def _objects_of(result: Any, expected: int | None, default: int | None = 0) -> i
     return expected if expected is not None else default
 
 
-def _failure_error(failure: _Failure) -> Exception:
+def _failure_error(failure: RunFailure) -> Exception:
     if failure.user_error:
         return CSHeroError(f"run {failure.key}: {failure.message}")
     return SweepRunError(

@@ -12,6 +12,7 @@ is refused::
 
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 from collections.abc import Mapping
@@ -105,12 +106,10 @@ def read_stream(
     return identity, done, good_end
 
 
-class _Stream:
+class StreamWriter:
     """Appends one JSON line per finished run, flushed and fsynced at once."""
 
     def __init__(self, path: Path, sweep: Mapping[str, Any], resume_from: int | None):
-        import fcntl
-
         path.parent.mkdir(parents=True, exist_ok=True)
         # Opened without truncating and locked (advisory, fcntl.flock) before anything is
         # cut: a second sweep on the same file stops here instead of corrupting it.

@@ -326,6 +326,64 @@ def object_from_table(table: Mapping[str, Any], source: str, key: str) -> Object
     """
     if not isinstance(table, Mapping):
         raise ScenarioError(source, key, "expected a table with name, shape and dimensions")
+    t = _UserTable(table, source, key)
+    shape, name = _shape_and_name(t)
+    placement = _choice(table.get("placement", "upright"), source, f"{key}.placement", PLACEMENTS)
+    wall_default, areal_density = WALLS[shape]
+    wall = t.num("wall", 0.002, 2.0, wall_default)
+    facing, opening = _facing(t, shape, placement)
+    fields, smallest = _dimensions(t, shape, wall)
+    if shape == "cup":
+        opening = _CUP_OPENING[placement]
+    elif shape == "open-box" and opening is None:
+        opening = "side"
+    if 2.5 * wall >= smallest:
+        raise ScenarioError(
+            source, f"{key}.wall", f"wall {wall} in is too thick for an object {smallest} in across"
+        )
+    material = _choice(
+        table.get("material", DEFAULT_MATERIAL[shape]), source, f"{key}.material", MATERIALS
+    )
+    spec = ObjectSpec(
+        name,
+        shape,
+        placement,
+        f"user-{name}",
+        0.0,
+        wall=wall,
+        facing=facing,
+        opening=opening,
+        material=material,
+        **fields,
+    )
+    _check_reach(spec, source, key)
+    mass = t.num("mass", 1e-4, 20.0, None)
+    if mass is None:
+        mass = _default_mass(spec, areal_density)
+    return _replace_mass(spec, mass)
+
+
+@dataclass(frozen=True)
+class _UserTable:
+    """One ``[[objects]]`` table with where it came from, for the error messages."""
+
+    table: Mapping[str, Any]
+    source: str
+    key: str
+
+    def num(
+        self, field: str, low: float = _MIN_IN, high: float = _MAX_IN, default: float | None = None
+    ) -> Any:
+        """The number ``field`` within ``[low, high]`` (default: the size bounds), or
+        ``default`` when the table leaves it out."""
+        if field not in self.table:
+            return default
+        return _number(self.table[field], self.source, f"{self.key}.{field}", low, high)
+
+
+def _shape_and_name(t: _UserTable) -> tuple[str, str]:
+    """The table's shape and name, once its keys are the ones its shape takes."""
+    source, key, table = t.source, t.key, t.table
     shape = _choice(table.get("shape"), source, f"{key}.shape", SHAPES)
     unknown = sorted(set(table) - _KEYS[shape])
     if unknown:
@@ -348,89 +406,57 @@ def object_from_table(table: Mapping[str, Any], source: str, key: str) -> Object
                 f"{key}.{field}",
                 f"missing; shape '{shape}' needs {', '.join(_REQUIRED[shape])}",
             )
-    placement = _choice(table.get("placement", "upright"), source, f"{key}.placement", PLACEMENTS)
-    wall_default, areal_density = WALLS[shape]
+    return shape, name
 
-    def num(field, low=_MIN_IN, high=_MAX_IN, default=None):
-        if field not in table:
-            return default
-        return _number(table[field], source, f"{key}.{field}", low, high)
 
-    wall = num("wall", 0.002, 2.0, wall_default)
-    facing_raw = table.get("facing", 0)
-    opening: str | None = None
-    if isinstance(facing_raw, str):
-        if shape != "open-box" or placement != "lying":
-            hint = (
-                " (an open box's opening is its +x face, size[0] deep; one with the "
-                'opening up rests on its back: placement = "lying", facing = "up")'
-                if shape == "open-box"
-                else ""
-            )
-            raise ScenarioError(
-                source,
-                f"{key}.facing",
-                f"{facing_raw!r} is only valid for a lying open-box; give degrees (a number){hint}",
-            )
-        opening = _choice(facing_raw, source, f"{key}.facing", ("up", "down"))
-        facing = 0.0
-    else:
-        facing = _number(facing_raw, source, f"{key}.facing", -360.0, 360.0) % 360.0
-    fields: dict[str, Any] = {}
-    if shape == "cup":
-        fields = dict(
-            top_diameter=num("top_diameter"),
-            bottom_diameter=num("bottom_diameter"),
-            height=num("height"),
-            bottom=num("bottom", 0.002, 2.0, wall),
+def _facing(t: _UserTable, shape: str, placement: str) -> tuple[float, str | None]:
+    """``facing`` in degrees, or a lying open box's ``"up"``/``"down"`` (its opening)."""
+    source, key = t.source, t.key
+    facing_raw = t.table.get("facing", 0)
+    if not isinstance(facing_raw, str):
+        return _number(facing_raw, source, f"{key}.facing", -360.0, 360.0) % 360.0, None
+    if shape != "open-box" or placement != "lying":
+        hint = (
+            " (an open box's opening is its +x face, size[0] deep; one with the "
+            'opening up rests on its back: placement = "lying", facing = "up")'
+            if shape == "open-box"
+            else ""
         )
-        opening = _CUP_OPENING[placement]
-        smallest = min(fields["top_diameter"], fields["bottom_diameter"], fields["height"])
-    elif shape in ("can", "bottle"):
-        fields = dict(diameter=num("diameter"), height=num("height"))
-        smallest = min(fields.values())
-    else:
-        size = table["size"]
-        if not isinstance(size, (list, tuple)) or len(size) != 3:
-            raise ScenarioError(source, f"{key}.size", "expected [x, y, z] in inches")
-        fields = dict(
-            size=tuple(
-                _number(v, source, f"{key}.size[{i}]", _MIN_IN, _MAX_IN) for i, v in enumerate(size)
-            )
-        )
-        smallest = min(fields["size"])
-        if shape == "open-box" and opening is None:
-            opening = "side"
-    if shape == "cup" and fields["bottom"] >= fields["height"] / 2:
         raise ScenarioError(
             source,
-            f"{key}.bottom",
-            f"base {fields['bottom']} in is too thick for a cup {fields['height']} in tall",
+            f"{key}.facing",
+            f"{facing_raw!r} is only valid for a lying open-box; give degrees (a number){hint}",
         )
-    if 2.5 * wall >= smallest:
-        raise ScenarioError(
-            source, f"{key}.wall", f"wall {wall} in is too thick for an object {smallest} in across"
+    return 0.0, _choice(facing_raw, source, f"{key}.facing", ("up", "down"))
+
+
+def _dimensions(t: _UserTable, shape: str, wall: float) -> tuple[dict[str, Any], float]:
+    """The shape's dimensions (ObjectSpec fields) and the smallest of them."""
+    source, key = t.source, t.key
+    if shape == "cup":
+        fields = dict(
+            top_diameter=t.num("top_diameter"),
+            bottom_diameter=t.num("bottom_diameter"),
+            height=t.num("height"),
+            bottom=t.num("bottom", 0.002, 2.0, wall),
         )
-    material = _choice(
-        table.get("material", DEFAULT_MATERIAL[shape]), source, f"{key}.material", MATERIALS
+        if fields["bottom"] >= fields["height"] / 2:
+            raise ScenarioError(
+                source,
+                f"{key}.bottom",
+                f"base {fields['bottom']} in is too thick for a cup {fields['height']} in tall",
+            )
+        return fields, min(fields["top_diameter"], fields["bottom_diameter"], fields["height"])
+    if shape in ("can", "bottle"):
+        fields = dict(diameter=t.num("diameter"), height=t.num("height"))
+        return fields, min(fields.values())
+    size = t.table["size"]
+    if not isinstance(size, (list, tuple)) or len(size) != 3:
+        raise ScenarioError(source, f"{key}.size", "expected [x, y, z] in inches")
+    dims = tuple(
+        _number(v, source, f"{key}.size[{i}]", _MIN_IN, _MAX_IN) for i, v in enumerate(size)
     )
-    spec = ObjectSpec(
-        name,
-        shape,
-        placement,
-        f"user-{name}",
-        0.0,
-        wall=wall,
-        facing=facing,
-        opening=opening,
-        material=material,
-        **fields,
-    )
-    _check_reach(spec, source, key)
-    mass = num("mass", 1e-4, 20.0, None)
-    if mass is None:
-        mass = _default_mass(spec, areal_density)
-    return _replace_mass(spec, mass)
+    return {"size": dims}, min(dims)
 
 
 def objects_of(data: Mapping[str, Any], source: str) -> tuple[ObjectSpec, ...]:

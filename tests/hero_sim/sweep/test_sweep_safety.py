@@ -129,14 +129,14 @@ def test_a_second_sweep_on_one_stream_is_refused_and_the_file_kept(tmp_path):
     from dataclasses import dataclass
 
     from hero_sim.sweep import SerialExecutor, run_sweep
-    from hero_sim.sweep.stream import _Stream
+    from hero_sim.sweep.stream import StreamWriter
 
     @dataclass(frozen=True)
     class Spec:
         key: str
 
     path = tmp_path / "s.jsonl"
-    first = _Stream(path, {"who": "first"}, None)
+    first = StreamWriter(path, {"who": "first"}, None)
     first.append("a", 1.0, {"x": 1})
     try:
         with pytest.raises(CSHeroError, match="being written by another sweep"):
