@@ -20,24 +20,45 @@ Quick start::
     result = hero_sim.run_scenario(hero_sim.load_scenario("simple_example"))
     print(result.learners["cs-id3"].avg_cost)
 
-The simulator classes (``World``, ``Referee``, ``RobotEnvironment``, ``RobotProbe``) import
-MuJoCo; they load on first use, so ``import hero_sim`` stays light.
+Every name here loads on first use (the simulator classes ``World``, ``Referee``,
+``RobotEnvironment`` and ``RobotProbe`` import MuJoCo), so ``import hero_sim`` stays light.
 """
 
 from __future__ import annotations
 
 import importlib
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from . import startup  # noqa: F401  (first: pins numpy's and OpenBLAS's kernels before numpy loads)
-from .errors import CSHeroError, OutputError, ScenarioError, SimulationError
-from .results import LearnerSummary, ScenarioResult
-from .scenarios import RunOptions, load_scenario, run_scenario
-from .sweep import SweepOptions
-from .version import __version__
 
-# name -> module of the simulator's public classes, imported on first use (they pull in MuJoCo).
+if TYPE_CHECKING:  # what the names below resolve to, for type checkers
+    from .errors import CSHeroError, OutputError, ScenarioError, SimulationError
+    from .grasping.referee import Referee
+    from .results import LearnerSummary, ScenarioResult
+    from .scenarios import RunOptions, load_scenario, run_scenario
+    from .sweep import SweepOptions
+    from .task.environment import RobotEnvironment
+    from .task.probe import RobotProbe
+    from .task.runner import ROBOT_LEARNER_PARAMS
+    from .version import __version__
+    from .world.catalog import get_object
+    from .world.scene import World
+
+# name -> module: every public name is imported on first use, so `import hero_sim` (and
+# `cshero --help`, which imports hero_sim.cli) loads nothing but this file; the simulator's
+# classes pull in MuJoCo, the scenarios numpy and scipy.
 _LAZY = {
+    "__version__": "hero_sim.version",
+    "load_scenario": "hero_sim.scenarios",
+    "run_scenario": "hero_sim.scenarios",
+    "RunOptions": "hero_sim.scenarios",
+    "SweepOptions": "hero_sim.sweep",
+    "ScenarioResult": "hero_sim.results",
+    "LearnerSummary": "hero_sim.results",
+    "CSHeroError": "hero_sim.errors",
+    "ScenarioError": "hero_sim.errors",
+    "SimulationError": "hero_sim.errors",
+    "OutputError": "hero_sim.errors",
     "World": "hero_sim.world.scene",
     "get_object": "hero_sim.world.catalog",
     "Referee": "hero_sim.grasping.referee",
@@ -58,7 +79,12 @@ __all__ = [
     "ScenarioError",
     "SimulationError",
     "OutputError",
-    *_LAZY,
+    "World",
+    "get_object",
+    "Referee",
+    "RobotEnvironment",
+    "RobotProbe",
+    "ROBOT_LEARNER_PARAMS",
 ]
 
 

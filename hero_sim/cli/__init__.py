@@ -1,8 +1,11 @@
 """The ``cshero`` command line.
 
-Each sub-command lives in its own module of this package and provides
-``add_arguments(parser)`` and ``main(args) -> int``. ``main`` turns the parsed flags into
-option objects (:class:`hero_sim.scenarios.RunOptions`, ...) before any library code runs;
+Parsing comes first and is light: the arguments of every sub-command are in
+:mod:`.parsers`, which imports argparse and nothing heavy, so ``cshero --help`` and a
+wrong flag answer at once. Only then is the command's own module (``.run``, ``.sense``,
+...) imported, by its name in :data:`COMMANDS`, and its ``main(args) -> int`` run through
+:func:`hero_sim.cli.dispatch.run_command`. ``main`` turns the parsed flags into option
+objects (:class:`hero_sim.scenarios.RunOptions`, ...) before any library code runs;
 library code never sees argparse.
 
 User mistakes raise :class:`cslearn.errors.CSLearnError` (the simulator's
@@ -13,33 +16,61 @@ the exit status is 2.
 from __future__ import annotations
 
 import argparse
+import importlib
 import sys
+from collections.abc import Callable, Sequence
+from typing import Any
 
-from cslearn.errors import CSLearnError
-from hero_sim.version import __version__
+from . import parsers
 
-from . import grasp_matrix, model_path, plot, run, sense
-
-#: name -> (module, one-line help)
-COMMANDS = {
-    "run": (run, "run a scenario (default: quickstart)"),
-    "sense": (sense, "measure every feature of an object at sensing positions"),
-    "grasp-matrix": (grasp_matrix, "run every grasp on objects in physics"),
-    "plot": (plot, "draw the paper's figures from a result document (PNG and SVG)"),
-    "model-path": (model_path, "print the path of the MJCF scene (for python -m mujoco.viewer)"),
+#: name -> (the command's module, its arguments, one-line help)
+COMMANDS: dict[str, tuple[str, Callable[[argparse.ArgumentParser], None], str]] = {
+    "run": ("hero_sim.cli.run", parsers.add_run_arguments, "run a scenario (default: quickstart)"),
+    "sense": (
+        "hero_sim.cli.sense",
+        parsers.add_sense_arguments,
+        "measure every feature of an object at sensing positions",
+    ),
+    "grasp-matrix": (
+        "hero_sim.cli.grasp_matrix",
+        parsers.add_grasp_matrix_arguments,
+        "run every grasp on objects in physics",
+    ),
+    "plot": (
+        "hero_sim.cli.plot",
+        parsers.add_plot_arguments,
+        "draw the paper's figures from a result document (PNG and SVG)",
+    ),
+    "model-path": (
+        "hero_sim.cli.model_path",
+        parsers.add_model_path_arguments,
+        "print the path of the MJCF scene (for python -m mujoco.viewer)",
+    ),
 }
+
+
+class _Version(argparse.Action):
+    """``--version``: the installed version is looked up only when asked for (reading the
+    package metadata costs more than the rest of parsing)."""
+
+    def __init__(self, option_strings: Sequence[str], dest: str, **kwargs: Any):
+        super().__init__(option_strings, dest, nargs=0, help="show the version and exit")
+
+    def __call__(self, parser: argparse.ArgumentParser, *args: Any) -> None:
+        version = importlib.import_module("hero_sim.version").__version__
+        parser.exit(message=f"cshero {version}\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="cshero", description="CS-HERO: a cost-sensitive learning robot in MuJoCo"
     )
-    parser.add_argument("--version", action="version", version=f"cshero {__version__}")
+    parser.add_argument("--version", action=_Version)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name, (module, help_text) in COMMANDS.items():
+    for name, (module, add_arguments, help_text) in COMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=help_text)
-        module.add_arguments(p)
-        p.set_defaults(_main=module.main)
+        add_arguments(p)
+        p.set_defaults(_module=module)
     return parser
 
 
@@ -49,14 +80,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         parser.print_help()
         return 2
-    try:
-        return int(args._main(args) or 0)
-    except CSLearnError as exc:
-        print(f"cshero: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("cshero: interrupted; finished runs were kept", file=sys.stderr)
-        return 130
+    dispatch = importlib.import_module("hero_sim.cli.dispatch")
+    return int(dispatch.run_command(args._module, args))
 
 
 if __name__ == "__main__":

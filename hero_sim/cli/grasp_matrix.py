@@ -39,34 +39,6 @@ from hero_sim.world.catalog import TABLE8_EXTRA, TEST, TRAINING, get_object, obj
 from .outputs import check_writable, human_stream
 
 
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--objects",
-        default="all",
-        metavar="SLUG,...|train|test|all",
-        help="objects to run: comma-separated slugs or a set name (default all 27)",
-    )
-    parser.add_argument(
-        "--scenario",
-        metavar="PATH",
-        help="scenario file whose [[objects]] may be named in --objects",
-    )
-    parser.add_argument(
-        "--json", metavar="PATH", help="write the matrix as JSON to PATH ('-': stdout)"
-    )
-    parser.add_argument(
-        "--trials",
-        type=int,
-        default=0,
-        metavar="N",
-        help="perturbed trials per (object, procedure, approach); 0: one unperturbed attempt",
-    )
-    parser.add_argument("--seed", type=int, default=0, help="seed of the perturbations")
-    parser.add_argument(
-        "--workers", type=int, default=1, metavar="W", help="processes to run objects in"
-    )
-
-
 def select_objects(text: str, user_objects=()) -> list[str]:
     """Slugs named by ``--objects``; unknown names raise :class:`UnknownNameError`."""
     sets = {

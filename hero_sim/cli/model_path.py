@@ -9,10 +9,6 @@ import argparse
 from hero_sim import assets
 
 
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--robot", action="store_true", help="the robot alone (robot.xml)")
-
-
 def main(args: argparse.Namespace) -> int:
     print(assets.robot_xml() if args.robot else assets.scene_xml())
     return 0

@@ -15,15 +15,6 @@ import sys
 from hero_sim.errors import OutputError
 from hero_sim.reports.plots import plot_document
 
-DEFAULT_OUT = "plots"
-
-
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("result", metavar="RESULT.json", help="a result document ('-': stdin)")
-    parser.add_argument(
-        "--out", default=DEFAULT_OUT, metavar="DIR", help=f"folder for the figures ({DEFAULT_OUT})"
-    )
-
 
 def read_document(path: str) -> dict:
     """The JSON document at ``path`` (``-``: stdin); errors name the file."""

@@ -16,107 +16,15 @@ from pathlib import Path
 
 from cslearn.errors import UnknownNameError
 from cslearn.learners import LEARNERS
+from hero_sim.defaults import DEFAULT_RUNS_DIR, DEFAULT_SCENARIO, MAX_SEED
 from hero_sim.errors import CSHeroError, OutputError
 from hero_sim.reports.tables import print_human
 from hero_sim.results import write_json
 from hero_sim.scenarios import RunOptions, load_scenario, run_scenario
-from hero_sim.sweep import (
-    DEFAULT_RECORD_FIRST,
-    DEFAULT_RUNS_DIR,
-    EXECUTORS,
-    SweepOptions,
-    jsonl_path_for,
-)
+from hero_sim.sweep import SweepOptions, jsonl_path_for
 from hero_sim.sweep.specs import default_recording_path
 
 from .outputs import STDOUT, check_writable, human_stream, lock_outputs
-
-MAX_SEED = 2**63 - 1
-
-# The scenario `cshero run` runs when none is named.
-DEFAULT_SCENARIO = "quickstart"
-
-
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "scenario",
-        nargs="?",
-        default=None,
-        metavar="SCENARIO",
-        help=f"bundled scenario name or path to a .toml file; default {DEFAULT_SCENARIO}",
-    )
-    parser.add_argument(
-        "--learner",
-        action="append",
-        default=None,
-        metavar="NAME",
-        help="run only this learner (repeatable): cs-id3, id3, cs-ibl, ibl",
-    )
-    parser.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
-    parser.add_argument(
-        "--json",
-        default=None,
-        metavar="PATH",
-        help="write the result document to PATH ('-': stdout, tables to stderr)",
-    )
-    parser.add_argument(
-        "--no-noise", action="store_true", help="robot scenarios: switch the sonar noise off"
-    )
-    parser.add_argument(
-        "--library",
-        metavar="PATH",
-        default=None,
-        help="robot scenarios: every run starts from this example library",
-    )
-    parser.add_argument(
-        "--save-library",
-        metavar="PATH",
-        default=None,
-        help="robot scenarios: save the first run's final example library",
-    )
-    rec = parser.add_argument_group("recording")
-    rec.add_argument("--no-rrd", action="store_true", help="write no Rerun recording")
-    rec.add_argument(
-        "--rrd",
-        default=None,
-        metavar="PATH",
-        help="recording path (default runs/<scenario>-<seed>.rrd; with several "
-        "recorded runs each gets its run key as a suffix)",
-    )
-    rec.add_argument(
-        "--record-first",
-        type=int,
-        default=DEFAULT_RECORD_FIRST,
-        metavar="N",
-        help=f"record only the first N runs of a sweep (default {DEFAULT_RECORD_FIRST}; -1: all)",
-    )
-    sweeps = parser.add_argument_group("sweeps")
-    sweeps.add_argument(
-        "--workers",
-        type=int,
-        default=None,
-        metavar="N",
-        help="parallel runs (default: the number of cores; 1: in-process)",
-    )
-    sweeps.add_argument(
-        "--executor",
-        choices=EXECUTORS,
-        default="process",
-        help="where runs go: a local process pool (default), Ray, or serial",
-    )
-    sweeps.add_argument(
-        "--address",
-        default=None,
-        metavar="ADDR",
-        help="Ray cluster address for --executor ray (default: a local "
-        "instance; e.g. auto, host:6379, ray://host:10001)",
-    )
-    sweeps.add_argument(
-        "--resume",
-        action="store_true",
-        help="continue an interrupted sweep from its .jsonl, skipping finished runs",
-    )
-    sweeps.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def sweep_options(args: argparse.Namespace) -> SweepOptions:

@@ -28,46 +28,6 @@ from hero_sim.world.catalog import objects_of
 from .outputs import check_writable, human_stream
 
 
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "object", metavar="OBJECT", help="catalog slug, or an [[objects]] name with --scenario"
-    )
-    parser.add_argument(
-        "--position",
-        action="append",
-        metavar="D,THETA",
-        default=None,
-        help="sensing position: distance in inches (6, 16, 24) and orientation in degrees "
-        "(0, 90, 180, 270); repeatable (default: all 12)",
-    )
-    parser.add_argument(
-        "--no-noise", action="store_true", help="ideal sonar, arm and camera (no noise)"
-    )
-    parser.add_argument(
-        "--seed",
-        type=int,
-        default=0,
-        help="seed of the sonar and camera noise (an integer >= 0; default 0)",
-    )
-    parser.add_argument(
-        "--yaw",
-        type=float,
-        default=None,
-        metavar="DEG",
-        help="turn the object by DEG degrees about the vertical before sensing "
-        "(default: the scenario's placement_yaw -- its first yaw for a list, a yaw drawn "
-        'from --seed for "random" -- else 0)',
-    )
-    parser.add_argument(
-        "--scenario", metavar="PATH", help="scenario file whose [[objects]] define OBJECT"
-    )
-    parser.add_argument(
-        "--json",
-        metavar="PATH",
-        help="also write the result as JSON here ('-': stdout, the table to stderr)",
-    )
-
-
 def parse_positions(texts: list[str] | None) -> list[tuple[int, int]]:
     """``["6,90", "24,0"]`` -> ``[(6, 90), (24, 0)]``; None -> all 12 positions.
 

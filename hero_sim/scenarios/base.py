@@ -22,6 +22,7 @@ from typing import Any
 from cslearn.errors import CSLearnError
 from cslearn.learners import LEARNERS
 from hero_sim.assets import bundled_scenarios, scenario_file
+from hero_sim.defaults import MAX_SEED
 from hero_sim.errors import ScenarioError
 from hero_sim.sweep import SweepOptions
 
@@ -176,7 +177,6 @@ def _type_names(types) -> str:
 # ---- bounds ----------------------------------------------------------------------------------
 # Every bound is documented in docs/scenarios.md ("Bounds"); a value outside is refused
 # before anything runs.
-MAX_SEED = 2**63 - 1  # numpy seeds take any integer >= 0; JSON readers want 64 bits
 MAX_WINDOW = 100_000
 MAX_OBJECTS = 1_000_000  # max_objects: objects presented in one run, at most
 MAX_LIST = 1_000  # items of a list key (learners, objects, features, ...)

@@ -15,8 +15,9 @@ order. The modules, in the order a run meets them:
 * :mod:`.progress` -- the progress bar on stderr.
 """
 
+from hero_sim.defaults import DEFAULT_RECORD_FIRST, DEFAULT_RUNS_DIR, EXECUTORS
+
 from .executors import (
-    EXECUTORS,
     ProcessExecutor,
     RayExecutor,
     SerialExecutor,
@@ -27,7 +28,7 @@ from .executors import (
 from .identity import canonical, file_digest, first_difference, sweep_identity_of
 from .options import SweepOptions
 from .run import run_sweep
-from .specs import DEFAULT_RECORD_FIRST, DEFAULT_RUNS_DIR, jsonl_path_for, recording_paths
+from .specs import jsonl_path_for, recording_paths
 from .stream import read_stream
 
 __all__ = [

@@ -34,10 +34,9 @@ from dataclasses import dataclass
 from typing import Any, Protocol
 
 from cslearn.errors import CSLearnError
+from hero_sim.defaults import EXECUTORS
 from hero_sim.errors import CSHeroError
 from hero_sim.events import ObjectFinished
-
-EXECUTORS = ("process", "ray", "serial")
 
 
 class SweepRunError(RuntimeError):

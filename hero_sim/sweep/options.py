@@ -6,10 +6,11 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from hero_sim.defaults import DEFAULT_RECORD_FIRST, DEFAULT_RUNS_DIR, EXECUTORS
 from hero_sim.errors import CSHeroError
 
-from .executors import EXECUTORS, ProcessExecutor, RayExecutor, SerialExecutor, make_executor
-from .specs import DEFAULT_RECORD_FIRST, DEFAULT_RUNS_DIR, recording_paths
+from .executors import ProcessExecutor, RayExecutor, SerialExecutor, make_executor
+from .specs import recording_paths
 
 
 @dataclass(frozen=True)

@@ -14,10 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-DEFAULT_RUNS_DIR = Path("runs")
-# One recording per run is ~1 MB per object (tools/bench_recording.py); recording only
-# the first run by default keeps a 256-run sweep from writing gigabytes.
-DEFAULT_RECORD_FIRST = 1
+from hero_sim.defaults import DEFAULT_RECORD_FIRST, DEFAULT_RUNS_DIR
 
 
 # ---------------------------------------------------------------------- specs

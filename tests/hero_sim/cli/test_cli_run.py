@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from hero_sim.cli import main
+from hero_sim.cli import main, parsers
 from hero_sim.cli import run as cli_run
 from hero_sim.errors import CSHeroError
 from hero_sim.sweep import ProcessExecutor, SweepOptions
@@ -122,7 +122,7 @@ def test_synthetic_grid_in_a_process_pool_equals_serial(tmp_path):
 
 def test_command_line_flags_become_sweep_options():
     parser = argparse.ArgumentParser()
-    cli_run.add_arguments(parser)
+    parsers.add_run_arguments(parser)
     opts = cli_run.sweep_options(parser.parse_args([]))
     assert opts == SweepOptions()
     assert opts.recording_paths(["a", "b"], "quickstart", 0) == [
@@ -139,9 +139,16 @@ def test_command_line_flags_become_sweep_options():
     assert isinstance(opts.make_executor(), ProcessExecutor)
     for bad, message in (
         ("--no-rrd --rrd x.rrd", "contradict"),
-        ("--workers 0", "at least 1"),
         ("--address auto", "--executor ray"),
-        ("--record-first -2", "-1"),
     ):
         with pytest.raises(CSHeroError, match=message):
             cli_run.sweep_options(parser.parse_args(bad.split()))
+    # Counts out of range are refused by the parser already, and by SweepOptions for
+    # callers that build the options another way.
+    for flag, value, message in (("workers", 0, "at least 1"), ("record_first", -2, "-1")):
+        with pytest.raises(SystemExit):
+            parser.parse_args([f"--{flag.replace('_', '-')}", str(value)])
+        args = parser.parse_args([])
+        setattr(args, flag, value)
+        with pytest.raises(CSHeroError, match=message):
+            cli_run.sweep_options(args)
