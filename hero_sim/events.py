@@ -174,4 +174,9 @@ def tee(*observers: Observer | None) -> Observer | None:
         return None
     if len(live) == 1:
         return live[0]
-    return lambda event: [o(event) for o in live]
+
+    def every(event: Event) -> None:
+        for observer in live:
+            observer(event)
+
+    return every

@@ -170,7 +170,8 @@ def run_options(args: argparse.Namespace, scenario) -> tuple[RunOptions, str | N
 def main(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario or DEFAULT_SCENARIO)
     options, target = run_options(args, scenario)
-    paths = [target, options.stream, options.library_out, options.sweep.rrd]
+    paths: list[str | Path | None] = [target, options.stream, options.library_out]
+    paths.append(options.sweep.rrd)
     if options.sweep.record and options.sweep.rrd is None and options.sweep.record_first != 0:
         seed = scenario.seed if args.seed is None else args.seed
         paths.append(default_recording_path(scenario.name, seed))

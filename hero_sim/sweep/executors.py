@@ -101,6 +101,7 @@ def _call(
     sink = sink if sink is not None else _WORKER_SINK.get()
     token = _RUN.set(RunReporter(spec.key, sink) if sink is not None else None)
     start = time.perf_counter()
+    result: dict | RunFailure
     try:
         result = fn(spec)
     except Exception as exc:  # every failure goes back to the parent as data

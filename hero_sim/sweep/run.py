@@ -111,7 +111,8 @@ def _progress_bar(
 ) -> Progress:
     """The bar of a sweep of ``specs`` of which ``results`` are done already."""
     counts = [getattr(s, "n_objects", None) for s in specs]
-    objects_total = sum(counts) if all(isinstance(c, int) for c in counts) and specs else None
+    known = [c for c in counts if isinstance(c, int)]
+    objects_total = sum(known) if specs and len(known) == len(counts) else None
     objects_done = sum(
         _objects_of(results[s.key], getattr(s, "n_objects", None)) or 0
         for s in specs

@@ -40,7 +40,7 @@ from typing import Any
 
 from cslearn.errors import UnknownNameError
 from hero_sim.assets import OBJECTS_DIR
-from hero_sim.errors import ScenarioError
+from hero_sim.errors import ScenarioError, SimulationError
 from hero_sim.robot.kinematics import reach
 
 SHAPES = ("cup", "can", "bottle", "box", "open-box")
@@ -132,16 +132,38 @@ class ObjectSpec:
     def extent_own(self) -> tuple[float, float, float]:
         """Bounding-box size (x, y, z) in inches in the object's own frame."""
         if self.shape in ("box", "open-box"):
-            assert self.size is not None
-            return self.size
-        d = self.top_diameter if self.shape == "cup" else self.diameter
+            return self.box_size()
+        (d,) = self.dims("top_diameter" if self.shape == "cup" else "diameter")
         d = max(d, self.bottom_diameter or 0.0)
-        return (d, d, self.height)
+        (height,) = self.dims("height")
+        return (d, d, height)
+
+    def dims(self, *names: str) -> list[float]:
+        """The named dimensions (inches), each of which the object's shape requires.
+
+        Raises:
+            SimulationError: one of them is not set (a spec built by hand for another shape).
+        """
+        values = [getattr(self, name) for name in names]
+        missing = [name for name, v in zip(names, values) if v is None]
+        if missing:
+            raise SimulationError(
+                f"object {self.slug!r} ({self.shape}) has no {', '.join(missing)}"
+            )
+        return values
+
+    def box_size(self) -> tuple[float, float, float]:
+        """A box's own (x, y, z) size in inches."""
+        if self.size is None:
+            raise SimulationError(f"object {self.slug!r} ({self.shape}) has no size")
+        return self.size
 
 
 _CUP_OPENING = {"upright": "up", "upside-down": "down", "lying": "side"}
-_NUMBERS = ("height", "diameter", "top_diameter", "bottom_diameter", "wall", "bottom", "mass")
-_NUMBERS += ("contents_mass",)
+_NUMBERS = (
+    *("height", "diameter", "top_diameter", "bottom_diameter"),
+    *("wall", "bottom", "mass", "contents_mass"),
+)
 
 
 def _placed(entry: Mapping[str, Any], objects: Mapping[str, Mapping[str, Any]]) -> ObjectSpec:
@@ -479,14 +501,15 @@ def _default_mass(spec: ObjectSpec, areal_density: float) -> float:
     """Mass of the object's walls: surface area (m^2) times the areal density (kg/m^2)."""
     inch = 0.0254
     if spec.shape in ("box", "open-box"):
-        x, y, z = (v * inch for v in spec.size)
+        x, y, z = (v * inch for v in spec.box_size())
         area = 2 * (x * y + x * z + y * z) - (y * z if spec.shape == "open-box" else 0.0)
     elif spec.shape == "cup":
-        r1, r2 = spec.bottom_diameter * inch / 2, spec.top_diameter * inch / 2
-        h = spec.height * inch
+        bottom, top, height = spec.dims("bottom_diameter", "top_diameter", "height")
+        r1, r2, h = bottom * inch / 2, top * inch / 2, height * inch
         slant = math.hypot(h, r2 - r1)
         area = math.pi * (r1 + r2) * slant + math.pi * r1 * r1  # side + base
     else:
-        r, h = spec.diameter * inch / 2, spec.height * inch
+        diameter, height = spec.dims("diameter", "height")
+        r, h = diameter * inch / 2, height * inch
         area = 2 * math.pi * r * h + 2 * math.pi * r * r
     return area * areal_density
