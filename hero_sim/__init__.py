@@ -45,7 +45,8 @@ if TYPE_CHECKING:  # what the names below resolve to, for type checkers
     from .world.scene import World
 
 # name -> module: every public name is imported on first use, so `import hero_sim` (and
-# `cshero --help`, which imports hero_sim.cli) loads nothing but this file; the simulator's
+# `cshero --help`, which imports hero_sim.cli) loads only this file and the numerical
+# settings of `startup`; the simulator's
 # classes pull in MuJoCo, the scenarios numpy and scipy.
 _LAZY = {
     "__version__": "hero_sim.version",

@@ -28,9 +28,10 @@ does not expose) is listed in the docs.
 from __future__ import annotations
 
 import os
-import platform
+import re
 import sys
-from importlib.metadata import PackageNotFoundError, version
+from importlib.util import find_spec
+from pathlib import Path
 
 #: The numpy SIMD levels turned off (the names numpy >= 2.4 dispatches on).
 NUMPY_DISABLED = "X86_V4 AVX512_ICL AVX512_SPR"
@@ -55,17 +56,23 @@ def cpu_flags() -> set[str]:
 
 
 def _numpy_at_least(major: int, minor: int) -> bool:
-    try:
-        parts = version("numpy").split(".")[:2]
-        return (int(parts[0]), int(parts[1])) >= (major, minor)
-    except (PackageNotFoundError, ValueError):
+    """Whether the installed numpy is at least ``major.minor``, read from the name of its
+    ``.dist-info`` folder beside the package (importlib.metadata would cost more than the
+    rest of ``cshero --help``)."""
+    spec = find_spec("numpy")
+    if spec is None or not spec.origin:
         return False
+    for info in Path(spec.origin).parent.parent.glob("numpy-*.dist-info"):
+        found = re.match(r"numpy-(\d+)\.(\d+)", info.name)
+        if found:
+            return (int(found[1]), int(found[2])) >= (major, minor)
+    return False
 
 
 def settings() -> dict[str, str]:
     """The variables to pin on this machine (see the module docstring)."""
     out = {"OPENBLAS_NUM_THREADS": "1"}
-    if platform.machine().lower() in ("x86_64", "amd64"):
+    if os.uname().machine.lower() in ("x86_64", "amd64"):
         if {"avx2", "fma"} <= cpu_flags():
             out["OPENBLAS_CORETYPE"] = BLAS_CORE
         if _numpy_at_least(2, 4):
