@@ -45,6 +45,6 @@ def test_api_document_equals_the_cli_document():
 
 def test_an_override_of_seed_and_learners_reaches_the_run():
     result = hero_sim.run_scenario(
-        hero_sim.load_scenario("synthetic_costs"), hero_sim.RunOptions(learners=("id3",), seed=3)
+        hero_sim.load_scenario("simple_example"), hero_sim.RunOptions(learners=("id3",), seed=3)
     )
     assert list(result.learners) == ["id3"] and result.document["seed"] == 3

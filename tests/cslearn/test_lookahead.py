@@ -93,6 +93,7 @@ def test_refuted_examples_are_the_ones_a_fuller_example_contradicts():
     assert list(fresh.refuted()) == list(search.refuted())
 
 
+@pytest.mark.slow
 def test_lookahead_converges_to_the_optimum_on_its_own_partial_examples():
     """Cell 0/4 of the synthetic grid, run 0 (A, B, C cost 1, D costs 37): greedy CS-ID3
     converges to a tree of expected cost 20.625; with lookahead the tree CS-ID3 converges
@@ -117,6 +118,7 @@ def test_lookahead_converges_to_the_optimum_on_its_own_partial_examples():
     assert uniform_error(look, {}) == 0.0
 
 
+@pytest.mark.slow
 def test_lookahead_is_not_confirmed_by_the_examples_its_own_tree_measured():
     """Cell 0/4, run 2 (A, B, C cost 1, D 37): the first version of the search tested D
     before C under B = A = false (16 examples there knew D and not C) and converged at
@@ -183,6 +185,7 @@ def test_a_procedure_pays_once_and_moves_follow_the_path():
     assert list(still.at((2,))) == [10, 10, 0]
 
 
+@pytest.mark.slow
 def test_default_options_are_the_greedy_learner():
     rng = np.random.default_rng(1)
     feats = [Feature(n, cost=c) for n, c in zip("ABCDEF", (37, 1, 1, 1, 1, 1))]

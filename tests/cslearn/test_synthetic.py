@@ -71,6 +71,7 @@ def small_cell():
     return out
 
 
+@pytest.mark.slow
 def test_small_cell_id3_fewest_errors_and_cs_methods_cheaper(small_cell):
     def mean(name, attr):
         return np.mean([getattr(r, attr) for _, r in small_cell[name]])
@@ -83,6 +84,7 @@ def test_small_cell_id3_fewest_errors_and_cs_methods_cheaper(small_cell):
         assert r.asymptotic_avg_cost <= 1.3 * d.optimal_cost()
 
 
+@pytest.mark.slow
 def test_same_seed_same_run(small_cell):
     d, r = small_cell["cs-id3"][0]
     objects = np.random.default_rng([0, 1])

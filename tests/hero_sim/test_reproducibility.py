@@ -90,6 +90,7 @@ def test_nothing_is_pinned_once_numpy_is_loaded():
     assert fresh(code) == "[]"
 
 
+@pytest.mark.physics
 @pytest.mark.skipif(not V3, reason="the stored hash is for x86-64 Linux with AVX2 and FMA")
 def test_a_short_physics_run_gives_the_stored_hash():
     got = fresh(f"import hero_sim\nfrom {__name__} import probe_hash\nprint(probe_hash())")

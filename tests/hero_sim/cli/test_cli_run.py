@@ -101,6 +101,7 @@ def test_user_mistakes_exit_2_without_traceback(capsys, argv, words):
     assert words in err and "Traceback" not in err
 
 
+@pytest.mark.slow
 def test_synthetic_grid_in_a_process_pool_equals_serial(tmp_path):
     """The grid's cells run as a sweep (--workers 2): same cells as in-process, streamed."""
     path = tmp_path / "grid.toml"

@@ -257,6 +257,7 @@ for e in synthetic_events(SyntheticRunSize(objects=4, procedures=1, pings=5, ray
 """
 
 
+@pytest.mark.slow
 def test_a_killed_run_leaves_its_finished_objects_readable(tmp_path):
     import subprocess
     import sys

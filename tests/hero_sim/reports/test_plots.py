@@ -12,6 +12,8 @@ pytest.importorskip("matplotlib")
 from hero_sim.cli import main  # noqa: E402
 from hero_sim.reports import plots  # noqa: E402
 
+pytestmark = pytest.mark.slow  # matplotlib draws every figure
+
 DATA = Path(__file__).resolve().parents[2] / "data" / "regression"
 
 

@@ -33,6 +33,8 @@ from tests.bad_inputs.case import (
 )
 from tests.bad_inputs.runner import work_replaced
 
+pytestmark = pytest.mark.slow  # 750 generated inputs through the command line
+
 
 FUZZ = settings(
     max_examples=250,

@@ -22,7 +22,11 @@ def recorded(name: str) -> dict:
 
 @pytest.mark.parametrize(
     "name",
-    ["simple_example", "synthetic_costs", pytest.param("quickstart", marks=pytest.mark.physics)],
+    [
+        "simple_example",
+        pytest.param("synthetic_costs", marks=pytest.mark.slow),
+        pytest.param("quickstart", marks=pytest.mark.physics),
+    ],
 )
 def test_document_equals_the_recorded_one(name):
     result = hero_sim.run_scenario(hero_sim.load_scenario(name))

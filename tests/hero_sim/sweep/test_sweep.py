@@ -99,6 +99,7 @@ def process_results(tmp_path_factory):
 
 
 # ---------------------------------------------------------------------- executors
+@pytest.mark.slow
 def test_process_pool_equals_serial_in_spec_order(serial_results, process_results):
     results, path = process_results
     assert results == serial_results
@@ -109,6 +110,7 @@ def test_process_pool_equals_serial_in_spec_order(serial_results, process_result
     assert serial_results[0]["pair"] == [0, 0]  # JSON round trip, also when serial
 
 
+@pytest.mark.slow
 def test_ray_sweep_equals_process_pool(tmp_path, process_results):
     pytest.importorskip("ray", reason='Ray is not installed: pip install -e ".[cluster]"')
     results = run_sweep(
@@ -151,6 +153,7 @@ def test_failed_runs_raise_with_the_run_key(tmp_path):
         run_sweep([replace(runs[0], fail="bug")], fake_run, SerialExecutor(), progress=False)
 
 
+@pytest.mark.slow
 def test_a_dying_worker_stops_the_sweep_with_a_resume_hint(tmp_path):
     runs = [replace(s, delay=0.2) for s in specs(3)]
     runs[1] = replace(runs[1], fail="crash")
@@ -170,6 +173,7 @@ if __name__ == "__main__":  # spawned workers import this file too
 """
 
 
+@pytest.mark.slow
 def test_killed_sweep_resumes_without_redoing_finished_runs(tmp_path, serial_results):
     jsonl, calls = tmp_path / "sweep.jsonl", tmp_path / "calls"
     calls.mkdir()

@@ -62,6 +62,7 @@ def _alive(pid: int) -> bool:
     return state != "Z"  # a zombie has exited; only its exit status is left
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc").is_dir(), reason="reads /proc")
 def test_workers_exit_within_5_s_of_the_main_process_being_killed(tmp_path):
     (tmp_path / "helper.py").write_text(HELPER)
