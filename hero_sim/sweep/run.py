@@ -79,7 +79,7 @@ def run_sweep(
         path = Path(jsonl_path)
         resume_from = None
         if resume and path.exists():
-            _, stored, resume_from = read_stream(path, identity)
+            _, stored, resume_from = read_stream(path, identity, keys)
         stream = StreamWriter(path, identity, resume_from)
     results: dict[str, dict] = {k: row["result"] for k, row in stored.items() if k in keys}
     todo = [s for s in specs if s.key not in results]

@@ -85,7 +85,8 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"\n{len(bad)} bad inputs: {counts.get('clean', 0)} clean errors, "
         f"{counts.get('traceback', 0)} tracebacks, {counts.get('silent', 0)} silent accepts, "
-        f"{counts.get('unclear', 0)} unclear errors; "
+        f"{counts.get('unclear', 0)} unclear errors, {counts.get('hang', 0)} hangs, "
+        f"{counts.get('overwritten', 0)} lost or overwritten files; "
         f"{len(outcomes) - len(bad)} controls and notes: {counts.get('ok', 0)} as expected, "
         f"{counts.get('bad', 0)} not ({time.perf_counter() - start:.1f} s)"
     )

@@ -101,6 +101,9 @@ class Case:
     expect: str = "error"  # "error" | "accept" (a control) | "note" (capped, then runs)
     hold_lock: str | None = None  # an output path whose lock is held during the case
     tags: list[str] = field(default_factory=list)
+    # files (relative to the scratch folder) that must be byte for byte the same after
+    # the case: an input or an old output the refusal must leave alone
+    keep: tuple[str, ...] = ()
 
 
 def scenario_case(category, name, base, path, value, key=None, extra=(), expect="error"):

@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import signal
 import tempfile
 import traceback
 from dataclasses import dataclass
@@ -53,10 +54,22 @@ def work_replaced():
             setattr(m, n, v)
 
 
+#: A case that has not answered after this long (s) counts as a hang.
+HANG_SECONDS = 30
+
+
+class Hang(BaseException):
+    """Raised by the alarm when a case does not answer."""
+
+
+def _alarm(signum: int, frame: object) -> None:
+    raise Hang()
+
+
 @dataclass
 class Outcome:
     case: Case
-    status: str  # clean | traceback | silent | unclear | ok | bad
+    status: str  # clean | traceback | silent | unclear | hang | overwritten | ok | bad
     code: object
     message: str
 
@@ -69,13 +82,18 @@ def run_case(case: Case) -> Outcome:
         err, out = io.StringIO(), io.StringIO()
         code: object = None
         crashed = None
+        kept: dict[str, bytes] = {}
+        changed: list[str] = []
+        previous = signal.signal(signal.SIGALRM, _alarm)
         try:
             argv = case.make(work)
+            kept = {name: (work / name).read_bytes() for name in case.keep}
             lock = (
                 lock_outputs([work / case.hold_lock])
                 if case.hold_lock
                 else contextlib.nullcontext()
             )
+            signal.alarm(HANG_SECONDS)
             with lock, contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
                 try:
                     code = cshero(argv)
@@ -83,10 +101,19 @@ def run_case(case: Case) -> Outcome:
                     code = exc.code
                 except Reached:
                     code = "reached"
+        except Hang:
+            code = "hang"
         except Exception:  # noqa: BLE001  (what the checker counts)
             crashed = traceback.format_exc()
         finally:
+            signal.alarm(0)
+            signal.signal(signal.SIGALRM, previous)
+            changed = [n for n, data in kept.items() if not _same(work / n, data)]
             os.chdir(cwd)
+    if code == "hang":
+        return Outcome(case, "hang", code, f"no answer within {HANG_SECONDS} s")
+    if changed:
+        return Outcome(case, "overwritten", code, f"changed: {', '.join(changed)}")
     text = err.getvalue()
     if crashed or "Traceback" in text:
         return Outcome(case, "traceback", code, (crashed or text).strip().splitlines()[-1])
@@ -111,3 +138,10 @@ def run_case(case: Case) -> Outcome:
     if case.key and case.key not in errors[0]:
         return Outcome(case, "unclear", code, f"does not name {case.key!r}: {errors[0]}")
     return Outcome(case, "clean", code, errors[0])
+
+
+def _same(path: Path, data: bytes) -> bool:
+    try:
+        return path.read_bytes() == data
+    except OSError:
+        return False

@@ -252,14 +252,12 @@ def test_complete_last_line_without_newline_is_kept(tmp_path, serial_results):
     assert len(result_lines(path)) == 4
 
 
-def test_header_cut_short_starts_over(tmp_path, serial_results):
+def test_a_header_cut_short_is_refused_and_left_alone(tmp_path):
     path = tmp_path / "s.jsonl"
     path.write_text('{"format": "cshero-sw')
-    assert (
+    with pytest.raises(CSHeroError, match="line 1 is not the sweep header"):
         run_sweep(specs(4), fake_run, SerialExecutor(), path, resume=True, progress=False)
-        == serial_results
-    )
-    assert read_stream(path, {"scenario": "unit", "seed": 0})[0] == {"scenario": "unit", "seed": 0}
+    assert path.read_text() == '{"format": "cshero-sw'
 
 
 def test_another_sweeps_file_is_refused_and_left_alone(tmp_path):

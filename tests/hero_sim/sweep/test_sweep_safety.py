@@ -15,6 +15,7 @@ import pytest
 
 from hero_sim.errors import CSHeroError
 from hero_sim.sweep import first_difference, read_stream, sweep_identity_of
+from hero_sim.sweep.stream import header_line
 
 HELPER = """
 import os, time
@@ -109,7 +110,7 @@ def test_identity_digest_changes_with_any_setting_and_names_it():
 def test_resume_refusal_names_the_key(tmp_path):
     path = tmp_path / "s.jsonl"
     old = sweep_identity_of({"scenario": {"orders": 8}, "seed": 0})
-    path.write_text(json.dumps({"format": "cshero-sweep/1", "sweep": old}) + "\n")
+    path.write_text(header_line(old) + "\n")
     read_stream(path, old)  # the same settings resume
     new = sweep_identity_of({"scenario": {"orders": 4}, "seed": 0})
     with pytest.raises(CSHeroError, match="the scenario key 'orders' was 8 and is now 4"):
