@@ -13,6 +13,7 @@ One module per class of problem; each has ``cases() -> list[Case]``:
 ``flags``                 command-line flags of every sub-command
 ``outputs``               output paths and concurrent runs on the same outputs
 ``resume``                ``--resume`` against a stream that no longer matches
+``documents``             result documents given to ``cshero plot``
 ``controls``              valid inputs that must reach the work
 ========================  ===========================================================
 
@@ -32,6 +33,7 @@ import time
 
 from tests.bad_inputs import (
     controls,
+    documents,
     flags,
     library,
     outputs,
@@ -58,6 +60,7 @@ CLASSES = (
     flags,
     outputs,
     resume,
+    documents,
     controls,
 )
 

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import hero_sim.cli.grasp_matrix as gm
+import hero_sim.cli.plot as plot_command
 import hero_sim.scenarios.robot as robot
 import hero_sim.scenarios.simple as simple
 import hero_sim.scenarios.synthetic as synthetic
@@ -43,6 +44,7 @@ def work_replaced():
         (synthetic, "_synthetic_runs"),
         (survey, "World"),  # cshero sense, after the object was looked up
         (gm, "Referee"),  # cshero grasp-matrix, after the objects were looked up
+        (plot_command, "plot_document"),  # cshero plot, once the document was read
     ]
     old = [(m, n, getattr(m, n)) for m, n in saved]
     for m, n in saved:
