@@ -42,6 +42,13 @@ from cslearn.errors import UnknownNameError
 from hero_sim.assets import OBJECTS_DIR
 from hero_sim.errors import ScenarioError, SimulationError
 from hero_sim.robot.kinematics import reach
+from hero_sim.world.plausible import (
+    MAX_WALL_IN,
+    MIN_FOOTPRINT_IN,
+    cup_wall_limit,
+    mass_range,
+    shell_area_m2,
+)
 
 SHAPES = ("cup", "can", "bottle", "box", "open-box")
 PLACEMENTS = ("upright", "lying", "upside-down")
@@ -253,7 +260,7 @@ _KEYS = {
     "open-box": {"name", "shape", "size", "placement", "facing", "mass", "wall"},
 }
 for _keys in _KEYS.values():
-    _keys.add("material")
+    _keys.update(("material", "replace"))
 _REQUIRED = {
     "cup": ("top_diameter", "bottom_diameter", "height"),
     "can": ("diameter", "height"),
@@ -352,7 +359,7 @@ def object_from_table(table: Mapping[str, Any], source: str, key: str) -> Object
     shape, name = _shape_and_name(t)
     placement = _choice(table.get("placement", "upright"), source, f"{key}.placement", PLACEMENTS)
     wall_default, areal_density = WALLS[shape]
-    wall = t.num("wall", 0.002, 2.0, wall_default)
+    wall = t.num("wall", 0.002, MAX_WALL_IN[shape], wall_default)
     facing, opening = _facing(t, shape, placement)
     fields, smallest = _dimensions(t, shape, wall)
     if shape == "cup":
@@ -363,6 +370,8 @@ def object_from_table(table: Mapping[str, Any], source: str, key: str) -> Object
         raise ScenarioError(
             source, f"{key}.wall", f"wall {wall} in is too thick for an object {smallest} in across"
         )
+    if shape == "cup":
+        _check_cup_wall(fields, wall, source, key)
     material = _choice(
         table.get("material", DEFAULT_MATERIAL[shape]), source, f"{key}.material", MATERIALS
     )
@@ -379,10 +388,70 @@ def object_from_table(table: Mapping[str, Any], source: str, key: str) -> Object
         **fields,
     )
     _check_reach(spec, source, key)
+    _check_footprint(spec, source, key)
     mass = t.num("mass", 1e-4, 20.0, None)
     if mass is None:
-        mass = _default_mass(spec, areal_density)
+        # The walls' mass: area times the areal density, for the wall as thick as given.
+        mass = _default_mass(spec, areal_density) * wall / wall_default
+    else:
+        _check_mass(spec, mass, (wall_default, areal_density), source, key)
     return _replace_mass(spec, mass)
+
+
+def _check_mass(
+    spec: ObjectSpec, mass: float, default_wall: tuple[float, float], source: str, key: str
+) -> None:
+    """Refuse a mass outside the plausible range for the object's material and size
+    (``default_wall``: the shape's default wall, inches, and its kg/m^2)."""
+    low, high = mass_range(
+        spec.shape, spec.surface.name, _shell_dims(spec), spec.wall, *default_wall
+    )
+    if not low <= mass <= high:
+        fill = "filled with liquid" if spec.is_open else "solid steel"
+        raise ScenarioError(
+            source,
+            f"{key}.mass",
+            f"{mass:g} kg is not a plausible mass for this {spec.surface.name} {spec.shape}: "
+            f"between {low:.3g} kg (its surface in the thinnest sheet) and {high:.3g} kg "
+            f"(its walls with the inside {fill}); "
+            "see models/objects/README.md, Plausible objects",
+        )
+
+
+def _check_cup_wall(fields: Mapping[str, Any], wall: float, source: str, key: str) -> None:
+    """Refuse a cup whose slanted wall leaves no room for its base disc or its rim."""
+    top, bottom_d, h = fields["top_diameter"], fields["bottom_diameter"], fields["height"]
+    limit = cup_wall_limit(top, bottom_d, h, fields["bottom"])
+    if wall > limit:
+        raise ScenarioError(
+            source,
+            f"{key}.wall",
+            f"a wall of {wall:g} in cannot be built in a cup {top:g} in across the rim, "
+            f"{bottom_d:g} in at the base and {h:g} in tall: across its slant it leaves no "
+            f"room for the base or the rim; allowed range [0.002, {limit:.3f}] in "
+            "(or a wider bottom_diameter or top_diameter)",
+        )
+
+
+def _check_footprint(spec: ObjectSpec, source: str, key: str) -> None:
+    """Refuse an object whose footprint the ceiling camera could miss."""
+    _, narrow, _ = placed_extents(spec)
+    if narrow < MIN_FOOTPRINT_IN:
+        raise ScenarioError(
+            source,
+            key,
+            f"{narrow:g} in wide as placed is narrower than the ceiling camera is sure to "
+            f"see: every side of the footprint must be at least {MIN_FOOTPRINT_IN:g} in",
+        )
+
+
+def _shell_dims(spec: ObjectSpec) -> tuple[float, ...]:
+    """The dimensions :mod:`hero_sim.world.plausible` takes (inches)."""
+    if spec.shape in ("box", "open-box"):
+        return spec.box_size()
+    if spec.shape == "cup":
+        return tuple(spec.dims("top_diameter", "bottom_diameter", "height"))
+    return tuple(spec.dims("diameter", "height"))
 
 
 @dataclass(frozen=True)
@@ -417,9 +486,15 @@ def _shape_and_name(t: _UserTable) -> tuple[str, str]:
     name = table.get("name")
     if not isinstance(name, str) or not name.strip():
         raise ScenarioError(source, f"{key}.name", "expected a non-empty string")
-    if name in CATALOG:
+    replaces = table.get("replace", False)
+    if not isinstance(replaces, bool):
+        raise ScenarioError(source, f"{key}.replace", f"expected true or false, got {replaces!r}")
+    if name in CATALOG and not replaces:
         raise ScenarioError(
-            source, f"{key}.name", f"'{name}' is a catalog object; choose another name"
+            source,
+            f"{key}.name",
+            f"'{name}' is a catalog object; choose another name, or set replace = true "
+            "to use this definition in its place",
         )
     for field in _REQUIRED[shape]:
         if field not in table:
@@ -490,7 +565,13 @@ def objects_of(data: Mapping[str, Any], source: str) -> tuple[ObjectSpec, ...]:
     tables = data.get("objects", [])
     if not isinstance(tables, list):
         raise ScenarioError(source, "objects", "must be an array of [[objects]] tables")
-    return tuple(object_from_table(t, source, f"objects[{i}]") for i, t in enumerate(tables))
+    found: dict[str, ObjectSpec] = {}
+    for i, t in enumerate(tables):
+        obj = object_from_table(t, source, f"objects[{i}]")
+        if obj.slug in found:
+            raise ScenarioError(source, f"objects[{i}].name", f"{obj.slug!r} is defined twice")
+        found[obj.slug] = obj
+    return tuple(found.values())
 
 
 def _replace_mass(spec: ObjectSpec, mass: float) -> ObjectSpec:
@@ -498,18 +579,6 @@ def _replace_mass(spec: ObjectSpec, mass: float) -> ObjectSpec:
 
 
 def _default_mass(spec: ObjectSpec, areal_density: float) -> float:
-    """Mass of the object's walls: surface area (m^2) times the areal density (kg/m^2)."""
-    inch = 0.0254
-    if spec.shape in ("box", "open-box"):
-        x, y, z = (v * inch for v in spec.box_size())
-        area = 2 * (x * y + x * z + y * z) - (y * z if spec.shape == "open-box" else 0.0)
-    elif spec.shape == "cup":
-        bottom, top, height = spec.dims("bottom_diameter", "top_diameter", "height")
-        r1, r2, h = bottom * inch / 2, top * inch / 2, height * inch
-        slant = math.hypot(h, r2 - r1)
-        area = math.pi * (r1 + r2) * slant + math.pi * r1 * r1  # side + base
-    else:
-        diameter, height = spec.dims("diameter", "height")
-        r, h = diameter * inch / 2, height * inch
-        area = 2 * math.pi * r * h + 2 * math.pi * r * r
-    return area * areal_density
+    """Mass of the object's walls at its shape's default wall: surface area (m^2) times
+    the areal density (kg/m^2)."""
+    return shell_area_m2(spec.shape, _shell_dims(spec)) * areal_density
