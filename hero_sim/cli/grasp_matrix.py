@@ -34,6 +34,7 @@ from hero_sim.reports.grasp_matrix import (
 )
 from hero_sim.results import write_json
 from hero_sim.scenarios.base import read_toml
+from hero_sim.sweep.executors import quiet_worker
 from hero_sim.world.catalog import TABLE8_EXTRA, TEST, TRAINING, get_object, objects_of
 
 from .outputs import check_writable, human_stream
@@ -73,6 +74,40 @@ def _row(job):
     return slug, row, referee.simulated - before
 
 
+def _rows(jobs: list, workers: int, start: float) -> tuple[dict, int]:
+    """Every object's row, in this process or a pool of ``workers``; the grasps simulated.
+
+    An interruption or an error stops the pool's workers at once (their objects are
+    lost: the matrix keeps nothing of an unfinished run)."""
+    rows: dict = {}
+    simulated = 0
+    pool = (
+        multiprocessing.get_context("spawn").Pool(workers, initializer=quiet_worker)
+        if workers > 1
+        else None
+    )
+    finished = False
+    try:
+        results = pool.imap(_row, jobs) if pool else map(_row, jobs)
+        for i, (slug, row, n) in enumerate(results, 1):
+            rows[slug] = row
+            simulated += n
+            print(
+                f"[{i}/{len(jobs)}] {slug}: {', '.join(row['succeeded'])} "
+                f"({time.perf_counter() - start:.1f} s)",
+                file=sys.stderr,
+            )
+        finished = True
+    finally:
+        if pool:
+            if finished:
+                pool.close()
+            else:
+                pool.terminate()
+            pool.join()
+    return rows, simulated
+
+
 def main(args: argparse.Namespace) -> int:
     check_writable(args.json, "--json")
     if args.trials < 0 or args.workers < 1:
@@ -82,24 +117,8 @@ def main(args: argparse.Namespace) -> int:
     user_objects = objects_of(read_toml(args.scenario), args.scenario) if args.scenario else ()
     slugs = select_objects(args.objects, user_objects)
     jobs = [(slug, user_objects, args.trials, args.seed) for slug in slugs]
-    rows = {}
-    simulated = 0
     start = time.perf_counter()
-    pool = multiprocessing.get_context("spawn").Pool(args.workers) if args.workers > 1 else None
-    try:
-        results = pool.imap(_row, jobs) if pool else map(_row, jobs)
-        for i, (slug, row, n) in enumerate(results, 1):
-            rows[slug] = row
-            simulated += n
-            print(
-                f"[{i}/{len(slugs)}] {slug}: {', '.join(row['succeeded'])} "
-                f"({time.perf_counter() - start:.1f} s)",
-                file=sys.stderr,
-            )
-    finally:
-        if pool:
-            pool.close()
-            pool.join()
+    rows, simulated = _rows(jobs, args.workers, start)
     listed = [r for r in rows.values() if r["expected"]]
     agreement = sum(agrees(r) for r in listed) / len(listed) if listed else 0.0
     doc = {"objects": rows, "agreement": agreement}

@@ -176,7 +176,14 @@ def main(args: argparse.Namespace) -> int:
         seed = scenario.seed if args.seed is None else args.seed
         paths.append(default_recording_path(scenario.name, seed))
     with lock_outputs(paths):
-        result = run_scenario(scenario, options)
+        try:
+            result = run_scenario(scenario, options)
+        except KeyboardInterrupt:
+            if options.stream is None:
+                raise
+            raise KeyboardInterrupt(
+                f"the finished runs are kept in {options.stream}; continue with --resume"
+            ) from None
         if target is not None:
             write_json(result.document, target)
     human = human_stream(args.json)

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import signal
 import sys
 import threading
 import time
@@ -117,12 +118,22 @@ def _call(
     return time.perf_counter() - start, result
 
 
+# How long a stopped worker may take to exit before this process goes on without it.
+WORKER_EXIT_SECONDS = 3.0
 # How often a pool worker checks that the process that started it is alive.
 WATCHDOG_SECONDS = 0.5
 
 
+def quiet_worker() -> None:
+    """A pool worker ignores Ctrl-C: the parent, which gets it too (a terminal sends it
+    to the whole process group), stops the workers itself, instead of every worker
+    printing its own traceback."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _init_worker(queue: Any, parent: int | None = None) -> None:
     """A pool worker's start: its progress goes to ``queue``; it watches its parent."""
+    quiet_worker()
     _WORKER_SINK.set(lambda key, n: queue.put((key, n)))
     if parent is not None:
         threading.Thread(target=_watchdog, args=(parent,), daemon=True).start()
@@ -224,12 +235,15 @@ class ProcessExecutor:
                     yield index, outcome
             finished = True
         finally:
+            workers_left = list(getattr(pool, "_processes", {}).values())
             if not finished:
                 # A failed run or Ctrl-C: the runs in progress are lost anyway (their
                 # results were never stored), so stop the workers instead of waiting.
-                for process in list(getattr(pool, "_processes", {}).values()):
+                for process in workers_left:
                     process.terminate()
             pool.shutdown(wait=finished, cancel_futures=True)
+            for process in workers_left:  # gone before this process is (SIGTERM is quick)
+                process.join(timeout=WORKER_EXIT_SECONDS)
             queue.put(None)
             drain.join(timeout=5)
 

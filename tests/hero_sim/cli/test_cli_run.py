@@ -2,6 +2,7 @@
 
 import argparse
 import json
+import os
 from pathlib import Path
 
 import pytest
@@ -153,3 +154,33 @@ def test_command_line_flags_become_sweep_options():
         setattr(args, flag, value)
         with pytest.raises(CSHeroError, match=message):
             cli_run.sweep_options(args)
+
+
+def test_stdout_that_cannot_be_written_is_one_error_and_the_files_stay(tmp_path):
+    """stdout to /dev/full, or closed: one line, exit 2; the result document written to a
+    file before the report is kept."""
+    import subprocess
+    import sys
+
+    code = "import sys; from hero_sim.cli import main; sys.exit(main(sys.argv[1:]))"
+    doc = tmp_path / "doc.json"
+    with open("/dev/full", "w") as full:
+        p = subprocess.run(
+            [sys.executable, "-c", code, "run", "simple_example", "--no-rrd", "--json", str(doc)],
+            stdout=full,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+    assert p.returncode == 2 and p.stderr.strip().splitlines() == [
+        "cshero: error: cannot write to stdout: No space left on device"
+    ]
+    assert json.loads(doc.read_text())["scenario"] == "simple_example"
+    p = subprocess.run(
+        [sys.executable, "-c", code, "run", "simple_example", "--no-rrd", "--json", "-"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        pass_fds=(),
+        preexec_fn=lambda: os.close(1),
+    )
+    assert p.returncode == 2 and "stdout is closed" in p.stderr, p.stderr

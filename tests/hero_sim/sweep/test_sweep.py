@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from hero_sim.errors import CSHeroError, ScenarioError
+from hero_sim.errors import CSHeroError, OutputError, ScenarioError
 from hero_sim.sweep import (
     ProcessExecutor,
     RayExecutor,
@@ -336,3 +336,30 @@ def test_run_spec_pickles_and_keys_must_be_unique():
     assert pickle.loads(pickle.dumps(spec)) == spec and spec.key == "cs-id3/2"
     with pytest.raises(ValueError, match="unique"):
         run_sweep(specs(2) + specs(1), fake_run, SerialExecutor(), progress=False)
+
+
+def test_a_full_disk_stops_the_sweep_and_resume_completes_it(tmp_path, serial_results, monkeypatch):
+    """ENOSPC while appending the third run: one OutputError, the two stored runs (and
+    the header) stay whole, and --resume later runs only what is missing."""
+    path = tmp_path / "s.jsonl"
+    real_fsync, calls = os.fsync, []
+
+    def fsync(fd):
+        calls.append(fd)
+        if len(calls) == 4:  # the header, two runs, then the disk is full
+            raise OSError(28, "No space left on device")
+        real_fsync(fd)
+
+    monkeypatch.setattr(os, "fsync", fsync)
+    with pytest.raises(OutputError, match="No space left on device.*--resume"):
+        run_sweep(specs(4), fake_run, SerialExecutor(), path, progress=False)
+    monkeypatch.setattr(os, "fsync", real_fsync)
+    _, stored, _ = read_stream(path, {"scenario": "unit", "seed": 0})
+    assert sorted(stored) == ["run-0", "run-1"] or sorted(stored) == ["run-0", "run-1", "run-2"]
+    done = tmp_path / "calls"
+    done.mkdir()
+    results = run_sweep(
+        specs(4, calls=str(done)), fake_run, SerialExecutor(), path, resume=True, progress=False
+    )
+    assert results == serial_results
+    assert set(calls_of(done)) == {f"run-{i}" for i in range(4)} - set(stored)
