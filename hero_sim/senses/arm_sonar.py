@@ -7,8 +7,6 @@ was commanded; :class:`PoseStats` counts the poses and any contact found in them
 
 from __future__ import annotations
 
-import dataclasses
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -66,8 +64,38 @@ class PoseStats:
         }
 
 
+@dataclass
+class Line:
+    """The pings of one batch (:meth:`ArmSonar.cast`), by commanded pose.
+
+    Attributes:
+        commanded: (k, 3) the commanded sonar origins (m).
+        taken: (k,) whether the robot could take each pose (else no ping).
+        ranges: (k,) echo range (m); NaN where nothing was heard or no ping was taken.
+        ok, depth: the pose answers (:meth:`Robot.sonar_poses`) for the pose counts.
+        echoes: what the taken pings heard, in order (None when none was taken).
+        index: (k,) each pose's row in ``echoes`` (-1 where not taken).
+    """
+
+    commanded: np.ndarray
+    taken: np.ndarray
+    ranges: np.ndarray
+    ok: np.ndarray
+    depth: np.ndarray
+    echoes: sonar.Echoes | None
+    index: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.taken)
+
+
 class ArmSonar:
-    """Pings from poses the arm really reaches; remembers what was commanded."""
+    """Pings from poses the arm really reaches; remembers what was commanded.
+
+    A procedure casts its pings in batches (:meth:`cast`: every pose planned and taken,
+    every ping cast together) and keeps those it used (:meth:`keep`): pings cast ahead of
+    a sweep's end are not taken, nor counted.
+    """
 
     def __init__(self, world, rng, noise: bool, beam: BeamModel):
         if noise and rng is None:
@@ -75,8 +103,7 @@ class ArmSonar:
         self.model, self.data = world.model, world.data
         self.robot = getattr(world, "robot", None)
         self.rng, self.noise, self.beam = rng, noise, beam
-        self.pings: list[Ping] = []
-        self.commanded: list[np.ndarray] = []
+        self.kept: list[tuple[sonar.Echoes, np.ndarray, np.ndarray]] = []
         self.hold: np.ndarray | None = None  # the arm's error while it holds one place
         self.poses = PoseStats()
         # The object stands still while a procedure runs: the scene's bounding boxes
@@ -88,87 +115,47 @@ class ArmSonar:
             mujoco.mj_kinematics(self.model, self.data)
             self.scene = self.robot.clearance.scene_boxes(self.data)
 
-    def _jitter(self) -> np.ndarray:
-        return self.beam.position_jitter_in * INCH * self.rng.standard_normal(3)
-
     def hold_position(self) -> None:
         """From now on the arm stays put (sweeps turn the wrist): one positioning error."""
-        self.hold = self._jitter() if self.noise else np.zeros(3)
+        if self.noise and self.rng is not None:
+            self.hold = self.beam.position_jitter_in * INCH * self.rng.standard_normal(3)
+        else:
+            self.hold = np.zeros(3)
 
-    def _pose(self, origin, target, direction, heading):
-        """Pose the robot for a ping commanded at ``origin`` and taken at ``target``:
-        the sonar's real (origin, direction), or None when the pose is impossible."""
-        if self.robot is None:  # a bare scene (tests): the sonar is wherever it is put
-            return target, np.asarray(direction, dtype=float)
-        # The pose is planned as commanded (the margin absorbs the arm's tracking
-        # error), then taken with the error, from the same base placement.
-        pose = self.robot.pose_sonar(origin, direction, heading)
-        self.poses.checked += 1
-        if not pose.ok:
-            self.poses.refused += 1
-            return None
-        if target is not origin:
-            pose = self.robot.pose_sonar(target, direction, heading, check=False, reach=pose.reach)
-        self.poses.verify(self.robot)
-        return pose.origin, pose.direction
-
-    def ping(self, origin, direction, heading: float | None = None, side=None) -> Ping | None:
-        """One ping from the pose ``origin, direction``; None when the robot cannot take
-        that pose (out of the arm's reach, or no base placement clear of the object and
-        the world by ``POSE_MARGIN_M``): no ping, and the procedure works without it."""
-        origin = np.asarray(origin, dtype=float)
-        target = origin
-        if self.hold is not None:
-            target = origin + self.hold
-        elif self.noise and self.beam.position_jitter_in > 0:
-            target = origin + self._jitter()  # every scan step is a new arm position
-        posed = self._pose(origin, target, direction, heading)
-        if posed is None:
-            return None
-        p = sonar.ping(
-            self.model,
-            self.data,
-            posed[0],
-            posed[1],
-            self.rng,
-            self.noise,
-            beam=self.beam,
-            side=side,
-        )
-        self.pings.append(p)
-        self.commanded.append(origin)
-        return p
-
-    def ping_line(self, origins, direction, heading: float | None = None, side=None) -> list:
-        """:meth:`ping` for each of ``origins`` (a scan line, or a sweep's next angles:
-        ``direction`` may be one axis per ping), the pings cast together
-        (:func:`sonar.ping_many`); the line's positioning errors are drawn first.
-        None where a pose is impossible. :meth:`discard` takes back pings never needed."""
+    def cast(self, origins, direction, heading: float | None = None, side=None) -> Line:
+        """Pose the robot for a ping at each of ``origins`` beaming along ``direction``
+        (one axis, or one per ping) and cast every ping it can take at once
+        (:func:`sonar.cast_pings`). The arm's positioning errors are drawn first, one
+        per pose (every scan step is a new arm position) unless the arm holds still
+        (:meth:`hold_position`). A pose is impossible when it is out of the arm's reach
+        or no base placement keeps the robot ``POSE_MARGIN_M`` clear of the object and
+        the world: no ping there, and the procedure works without it."""
         origins = np.asarray(origins, dtype=float).reshape(-1, 3)
+        k = len(origins)
         targets = origins
         if self.hold is not None:
             targets = origins + self.hold
-        elif self.noise and self.beam.position_jitter_in > 0:
+        elif self.noise and self.rng is not None and self.beam.position_jitter_in > 0:
             scale = self.beam.position_jitter_in * INCH
             targets = origins + scale * self.rng.standard_normal(origins.shape)
-        axes = rows(direction, len(origins))
-        moved = targets is not origins  # the arm's error moves each pose from its command
-        start = dataclasses.replace(self.poses)
+        axes = rows(direction, k)
         if self.robot is None:  # a bare scene (tests): the sonar is wherever it is put
-            ok = np.ones(len(origins), dtype=bool)
-            where, axis, depth = targets, axes, np.zeros(len(origins))
+            ok = np.ones(k, dtype=bool)
+            where, axis, depth = targets, axes, np.zeros(k)
         else:
             # Planned as commanded (the margin absorbs the arm's tracking error), then
             # taken with the error, from the same base placement; each pose taken is
-            # checked by MuJoCo's collision pass (Robot.sonar_poses, as _pose does).
+            # checked by MuJoCo's collision pass (Robot.sonar_poses).
+            moved = targets is not origins
             ok, where, axis, depth = self.robot.sonar_poses(
                 origins, axes, heading, targets if moved else None, self.scene
             )
-            self.poses.tally(ok, depth)
         taken = np.flatnonzero(ok)
-        out: list[Ping | None] = [None] * len(origins)
+        ranges = np.full(k, np.nan)
+        index = np.full(k, -1)
+        echoes = None
         if len(taken):
-            cast = sonar.ping_many(
+            echoes = sonar.cast_pings(
                 self.model,
                 self.data,
                 where[taken],
@@ -178,26 +165,31 @@ class ArmSonar:
                 beam=self.beam,
                 sides=side,
             )
-            for i, p in zip(taken, cast):
-                out[i] = p
-                self.pings.append(p)
-                self.commanded.append(origins[i])
-        self._line = (out, start, ok, depth)
-        return out
+            ranges[taken] = echoes.ranges
+            index[taken] = np.arange(len(taken))
+        return Line(origins, ok.copy(), ranges, ok, depth, echoes, index)
 
-    def discard(self, unused: Sequence[Ping | None]) -> None:
-        """Take back the pings (and pose checks) of the last :meth:`ping_line` from the
-        first of ``unused`` on: cast ahead of a sweep's end, never taken."""
-        if not len(unused):
-            return
-        out, start, ok, depth = self._line
-        first = len(out) - len(unused)
-        if self.robot is not None:  # the pose checks of the pings kept
-            start.tally(ok[:first], depth[:first])
-        self.poses = start
-        k = sum(p is not None for p in unused)
-        if k:
-            del self.pings[-k:], self.commanded[-k:]
+    def keep(self, line: Line, used=None) -> None:
+        """Keep the pings of ``line`` that the procedure used (``used``: a mask or indices;
+        None: all of them), and count their poses."""
+        sel = np.arange(len(line)) if used is None else np.asarray(used)
+        if sel.dtype == bool:
+            sel = np.flatnonzero(sel)
+        if self.robot is not None:
+            self.poses.tally(line.ok[sel], line.depth[sel])
+        sel = sel[line.taken[sel]]
+        if len(sel) and line.echoes is not None:
+            self.kept.append((line.echoes, line.index[sel], line.commanded[sel]))
+
+    def pings(self) -> list[Ping]:
+        """Every ping kept, in the order kept."""
+        return [p for echoes, idx, _ in self.kept for p in echoes.pings(idx.tolist())]
+
+    def commanded(self) -> np.ndarray:
+        """(n, 3) the commanded origin of each ping kept, in the same order."""
+        if not self.kept:
+            return np.zeros((0, 3))
+        return np.concatenate([c for _, _, c in self.kept])
 
 
 def rows(v, k: int) -> np.ndarray:

@@ -241,9 +241,7 @@ def run_procedure(
         values = {"Height": h, "Depth": dp, "Top-Hole?": hole}
     _park(s, sighting, d, t)
     named = {feature_name(k, d, t): _value(v) for k, v in values.items()}
-    return ProcedureResult(
-        proc, d, t, named, proc.seconds, s.pings, np.array(s.commanded), poses=s.poses
-    )
+    return ProcedureResult(proc, d, t, named, proc.seconds, s.pings(), s.commanded(), poses=s.poses)
 
 
 def _value(v) -> Value | None:

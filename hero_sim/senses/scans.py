@@ -47,18 +47,14 @@ def survey_top(s: ArmSonar, sighting, theta: float, z: float) -> float | None:
     heading = math.atan2(-u[1], -u[0])
     side = np.array([u[0], u[1], 0.0])
     near, far = sighting.near_face(theta), sighting.near_face(theta + 180.0)
-    top, taken = 0.0, 0
     step = in_to_m(SURVEY_STEP_IN)
     a = np.arange(near + in_to_m(1.0), -(far + in_to_m(1.0)) - 1e-9, -step)
-    for p in s.ping_line(
-        np.c_[c[0] + a * u[0], c[1] + a * u[1], np.full(len(a), z)], DOWN, heading, side
-    ):
-        if p is None:
-            continue
-        taken += 1
-        if p.range is not None:
-            top = max(top, z - p.range)
-    return top if taken else None
+    line = s.cast(np.c_[c[0] + a * u[0], c[1] + a * u[1], np.full(len(a), z)], DOWN, heading, side)
+    s.keep(line)
+    if not line.taken.any():
+        return None
+    heard = line.ranges[~np.isnan(line.ranges)]
+    return max(0.0, float(np.max(z - heard))) if len(heard) else 0.0
 
 
 def first_look(s: ArmSonar, sighting, theta: float) -> float | None:
@@ -81,15 +77,13 @@ def h_scan(s: ArmSonar, sighting, d: float, theta: float) -> tuple[float | None,
     for row in range(MAX_ROWS):
         z = in_to_m(ROW_START_IN + row * ROW_STEP_IN)
         line = np.c_[spot[0] + offsets * lateral[0], spot[1] + offsets * lateral[1]]
-        pings = s.ping_line(np.c_[line, np.full(len(offsets), z)], direction)
-        missing = [p is None for p in pings]
-        ranges = [
-            p.range if p is not None and p.range is not None and p.range < gate else None
-            for p in pings
-        ]
-        ext = main_extent(np.array([r is not None for r in ranges]))
+        cast = s.cast(np.c_[line, np.full(len(offsets), z)], direction)
+        s.keep(cast)
+        missing = ~cast.taken
+        ranges = np.where(cast.ranges < gate, cast.ranges, np.nan)
+        ext = main_extent(~np.isnan(ranges))
         if ext is None:
-            cut = cut or any(missing)
+            cut = cut or bool(missing.any())
             break
         i0, i1 = ext
         if bracketed(missing, i0, i1):
@@ -142,26 +136,33 @@ def d_scan(
     cut = False  # a line lost an end, or the lines stopped, at poses the robot cannot take
     # Lines 1 in apart, out from the centre line to each side until one sees nothing
     # above the floor: a lying tumbler is highest and deepest at its rim, off-centre.
-    for sign in (1.0, -1.0):
-        for k in range(0 if sign > 0 else 1, MAX_ROWS):
-            off = sign * k * in_to_m(ROW_STEP_IN)
-            base = c + off * lateral
-            pts = np.c_[base[0] + pos * u[0], base[1] + pos * u[1], np.full(len(pos), z)]
-            pings = s.ping_line(pts, down, heading, side)
-            missing = [p is None for p in pings]
-            ranges = [None if p is None else p.range for p in pings]
-            heights = np.array([np.nan if r is None else z - r for r in ranges])
+    nxt = {1.0: 0, -1.0: 1}  # each side's next line, until one sees nothing
+    while nxt:
+        lines = [(sign, k) for sign, k in nxt.items()]
+        offs = [sign * k * in_to_m(ROW_STEP_IN) for sign, k in lines]
+        pts = np.concatenate(
+            [
+                np.c_[b[0] + pos * u[0], b[1] + pos * u[1], np.full(len(pos), z)]
+                for b in (c + off * lateral for off in offs)
+            ]
+        )
+        cast = s.cast(pts, down, heading, side)
+        s.keep(cast)
+        for j, ((sign, k), off) in enumerate(zip(lines, offs)):
+            seg = slice(j * len(pos), (j + 1) * len(pos))
+            missing, ranges = ~cast.taken[seg], cast.ranges[seg]
+            heights = z - ranges
             ext = main_extent(np.nan_to_num(heights, nan=-1.0) > in_to_m(FLOOR_GATE_IN))
+            nxt[sign] = k + 1
+            if ext is None or k + 1 >= MAX_ROWS:
+                del nxt[sign]
             if ext is None:
-                cut = cut or any(missing)
-                break
+                cut = cut or bool(missing.any())
+                continue
             i0, i1 = ext
             if not bracketed(missing, i0, i1):
                 cut = True
-            depth = max(
-                depth,
-                edge_corrected_extent(-pos[[i0, i1]], np.array([ranges[i0], ranges[i1]]), s.beam),
-            )
+            depth = max(depth, edge_corrected_extent(-pos[[i0, i1]], ranges[[i0, i1]], s.beam))
             height = max(height, float(np.nanmax(heights[i0 : i1 + 1])))
             if abs(off) <= max(0.0, inner) + 1e-9:
                 dips = max(dips, count_dips(ranges[i0 : i1 + 1]))

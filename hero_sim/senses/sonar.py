@@ -17,9 +17,10 @@ echo above threshold stops the clock:
   range error (a fraction of the range plus a constant), an arm positioning jitter of
   the origin (used by the procedures), and a dropout (no echo at all).
 
-:func:`ping_many` casts the pings of a scan line (or of a sweep's next angles) in one ray
-cast; each ping is what :func:`ping` gives from its pose, only the noise is drawn in
-another order.
+:func:`cast_pings` casts the pings of a scan line, a sweep or a whole procedure in one
+ray cast and selects their echoes together (:class:`Echoes`, arrays); each ping is what
+:func:`ping` gives from its pose, only the noise is drawn in another order: per batch,
+each kind of draw for all its pings at once.
 
 Every parameter lives in :class:`BeamModel`; :data:`BEAM` is the one instance used.
 Every random draw comes from the ``numpy.random.Generator`` passed in.
@@ -185,24 +186,31 @@ def _frame(zx: float, zy: float, zz: float, side) -> tuple[float, ...]:
 
 
 def beam_frames(directions, sides=None) -> np.ndarray:
-    """:func:`beam_frame` for ``k`` beams at once: (k, 3, 3), the same arithmetic (so the
-    same bits).
+    """:func:`beam_frame` for ``k`` beams at once: (k, 3, 3), the same arithmetic on
+    arrays (elementwise IEEE operations in the same order, so the same bits).
 
     Args:
         directions: (k, 3) beam axes.
         sides: None, one (3,) vector, or (k, 3) vectors fixing each pattern's roll.
     """
-    z = np.asarray(directions, dtype=float).reshape(-1, 3).tolist()
+    z = np.asarray(directions, dtype=float).reshape(-1, 3)
+    zx, zy, zz = z[:, 0], z[:, 1], z[:, 2]
+    n = np.sqrt(zx * zx + zy * zy + zz * zz)
+    zx, zy, zz = zx / n, zy / n, zz / n
+    k = len(z)
     if sides is None:
-        rows = [_frame(a, b, c, None) for a, b, c in z]
+        sx, sy, sz = -zy, zx.copy(), np.zeros(k)  # up x z
+        vertical = sx * sx + sy * sy < 1e-18
+        sx[vertical], sy[vertical] = 1.0, 0.0
     else:
-        side = np.asarray(sides, dtype=float)
-        if side.ndim == 1:
-            one = tuple(side.tolist())
-            rows = [_frame(a, b, c, one) for a, b, c in z]
-        else:
-            rows = [_frame(a, b, c, tuple(v)) for (a, b, c), v in zip(z, side.tolist())]
-    return np.array(rows).reshape(-1, 3, 3)
+        side = np.broadcast_to(np.asarray(sides, dtype=float), (k, 3))
+        sx, sy, sz = side[:, 0], side[:, 1], side[:, 2]
+    dot = sx * zx + sy * zy + sz * zz
+    sx, sy, sz = sx - dot * zx, sy - dot * zy, sz - dot * zz
+    n = np.sqrt(sx * sx + sy * sy + sz * sz)
+    sx, sy, sz = sx / n, sy / n, sz / n
+    yx, yy, yz = zy * sz - zz * sy, zz * sx - zx * sz, zx * sy - zy * sx
+    return np.stack([sx, yx, zx, sy, yy, zy, sz, yz, zz], axis=1).reshape(k, 3, 3)
 
 
 class _Cache:
@@ -306,7 +314,42 @@ def ping(
     return Ping(origin, frame[:, 2].copy(), rng_m, dirs, dist, echo, geom)
 
 
-def ping_many(
+@dataclass(frozen=True)
+class Echoes:
+    """What ``k`` pings cast together heard (:func:`cast_pings`), as arrays.
+
+    Attributes:
+        origins, axes: (k, 3) where each ping started and its beam axis (world, m).
+        ranges: (k,) echo ranges (m); NaN where nothing was heard.
+        geoms: (k,) geom id of each echoing surface (-1 where nothing was heard).
+        directions: (k, n, 3) world directions of every ray of each cone.
+        distances: (k, n) hit distances (m), -1 for a miss.
+        echoes: (k, n) whether each ray returned an echo.
+    """
+
+    origins: np.ndarray
+    axes: np.ndarray
+    ranges: np.ndarray
+    geoms: np.ndarray
+    directions: np.ndarray = field(repr=False)
+    distances: np.ndarray = field(repr=False)
+    echoes: np.ndarray = field(repr=False)
+
+    def pings(self, which=None) -> list[Ping]:
+        """The :class:`Ping` of each ping (``which``: indices of some of them)."""
+        idx = range(len(self.ranges)) if which is None else which
+        heard = ~np.isnan(self.ranges)
+        rng_m = self.ranges.tolist()
+        geoms = self.geoms.tolist()
+        o, a, dirs = self.origins, self.axes, self.directions
+        dist, echo = self.distances, self.echoes
+        return [
+            _ping(o[i], a[i], rng_m[i] if heard[i] else None, dirs[i], dist[i], echo[i], geoms[i])
+            for i in idx
+        ]
+
+
+def cast_pings(
     model,
     data,
     origins,
@@ -317,13 +360,14 @@ def ping_many(
     beam: BeamModel = BEAM,
     sides=None,
     engine: str | None = None,
-) -> list[Ping]:
-    """Cast ``k`` pings at once (one ray cast for all their rays) and return their echoes.
+) -> Echoes:
+    """Cast ``k`` pings at once (one ray cast for all their rays): their :class:`Echoes`.
 
-    Each ping is what :func:`ping` would return from the same origin and direction; the
-    noise is drawn in a different order: first the beam-edge jitter of every ping, then,
-    ping by ping, its dropout and range error (so the values differ from ``k`` calls of
-    :func:`ping` on the same generator, with the same distribution).
+    Each ping is what :func:`ping` would hear from the same origin and direction, with
+    the noise drawn for all ``k`` together, in this order: ``k`` standard normals for the
+    beam-edge jitter, ``k`` uniforms for the dropouts, ``k`` standard normals for the
+    range errors (one of each per ping, heard or not). The values differ from ``k`` calls
+    of :func:`ping` on the same generator, with the same distribution.
 
     Args:
         origins: (k, 3) sonar positions (m).
@@ -332,20 +376,17 @@ def ping_many(
         rng, noise, beam, engine: as for :func:`ping`.
     """
     if noise and rng is None:
-        raise ValueError("ping_many(noise=True) needs rng, a numpy.random.Generator")
+        raise ValueError("cast_pings(noise=True) needs rng, a numpy.random.Generator")
     cache = _cache(beam)
     origins = np.asarray(origins, dtype=float).reshape(-1, 3)
-    k = len(origins)
-    if k == 0:
-        return []
+    k, n = len(origins), len(cache.frac)
     axes = np.asarray(directions, dtype=float)
     if axes.shape != (k, 3):
         axes = np.broadcast_to(axes, (k, 3))
     frames = beam_frames(axes, sides)
-    n = len(cache.frac)
     draw = rng if noise else None  # the generator of the noise draws, if any
-    local = _cones(cache, beam, k, draw)
-    dirs = rotate_patterns(local, frames)  # each ping's local @ frame.T
+    edge = None if draw is None else draw.standard_normal(k)
+    dirs = rotate_patterns(_cones(cache, beam, k, edge), frames)  # each local @ frame.T
     hits = raycast.cast_rays(
         model,
         data,
@@ -359,37 +400,34 @@ def ping_many(
     )
     dist = hits.dist.reshape(k, n)
     echo = (dist >= beam.min_range_in * INCH) & (np.abs(hits.cos.reshape(k, n)) >= cache.cos_cut)
-    heard = echo.any(axis=1).tolist()
+    heard = echo.any(axis=1)
     nearest = np.argmin(np.where(echo, dist, np.inf), axis=1)
     rows = np.arange(k)
-    ranges = dist[rows, nearest].tolist()
-    geoms = hits.geom.reshape(k, n)[rows, nearest].tolist()
-    beams = frames[:, :, 2].copy()
-    frac, const = beam.range_noise_frac, beam.range_noise_in * INCH
-    out = []
-    dropout = beam.dropout
-    # Iterating the arrays gives the rows that indexing them would, with less Python.
-    for origin, axis, rays, d, e, h, r, g in zip(
-        origins, beams, dirs, dist, echo, heard, ranges, geoms
-    ):
-        rng_m: float | None = None
-        geom = -1
-        if h and not (draw is not None and draw.random() < dropout):
-            rng_m, geom = r, g
-            if draw is not None:
-                sigma = frac * rng_m + const
-                rng_m = max(0.0, rng_m + sigma * float(draw.standard_normal()))
-        out.append(_ping(origin, axis, rng_m, rays, d, e, geom))
-    return out
+    ranges = dist[rows, nearest]
+    geoms = hits.geom.reshape(k, n)[rows, nearest]
+    if draw is not None:
+        heard &= draw.random(k) >= beam.dropout
+        sigma = beam.range_noise_frac * ranges + beam.range_noise_in * INCH
+        ranges = np.maximum(0.0, ranges + sigma * draw.standard_normal(k))
+    ranges[~heard] = np.nan
+    geoms[~heard] = -1
+    return Echoes(origins, frames[:, :, 2].copy(), ranges, geoms, dirs, dist, echo)
 
 
-def _cones(cache: _Cache, beam: BeamModel, k: int, rng: np.random.Generator | None):
-    """The ray patterns of ``k`` pings in their beam frames, (k, n, 3): each with its own
-    beam-edge jitter drawn from ``rng``, or all nominal without one."""
+def ping_many(
+    model, data, origins, directions, rng=None, noise: bool = True, **kwargs
+) -> list[Ping]:
+    """:func:`cast_pings` as a list of :class:`Ping` (same arguments)."""
+    return cast_pings(model, data, origins, directions, rng, noise, **kwargs).pings()
+
+
+def _cones(cache: _Cache, beam: BeamModel, k: int, edge: np.ndarray | None):
+    """The ray patterns of ``k`` pings in their beam frames, (k, n, 3): each with the
+    beam-edge jitter of its standard normal in ``edge``, or all nominal without it."""
     n = len(cache.frac)
-    if rng is None:
+    if edge is None:
         return np.broadcast_to(cache.nominal, (k, n, 3))
-    half = np.maximum(0.5, beam.half_angle_deg + beam.edge_jitter_deg * rng.standard_normal(k))
+    half = np.maximum(0.5, beam.half_angle_deg + beam.edge_jitter_deg * edge)
     t = np.radians(half)[:, None] * cache.frac  # (k, n)
     st = np.sin(t)
     local = np.empty((k, n, 3))

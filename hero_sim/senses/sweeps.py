@@ -11,7 +11,6 @@ import numpy as np
 from hero_sim.senses.arm_sonar import ArmSonar, rows
 from hero_sim.senses.extents import merged_runs
 from hero_sim.senses.scans import first_look
-from hero_sim.senses.sonar import Ping
 from hero_sim.senses.table4 import (
     GAP_DEG,
     MAX_SWEEP_DEG,
@@ -28,22 +27,29 @@ from hero_sim.units import in_to_m
 
 def sweep(
     s: ArmSonar,
-    make_dir: Callable[[float], np.ndarray],
+    make_dirs: Callable[[np.ndarray], np.ndarray],
     origin,
-    sides: Sequence[Sequence[float] | np.ndarray],
-    is_object: Callable[[Ping, float], bool],
+    sides: Sequence[np.ndarray],
+    is_object: Callable[[np.ndarray, np.ndarray], np.ndarray],
     step: float,
     heading=None,
     early_stop: bool = True,
+    first: Sequence[int] | None = None,
 ) -> float | None:
     """Run a sweep and return the angular extent of the object's echoes.
 
-    Each side of the sweep is a list of angles going outward from the start. Pings whose
-    echoes are the object's form runs; runs less than ``GAP_DEG`` apart are one (a lost
-    ping inside the object does not split it). With ``early_stop`` a side ends once a run
-    has been followed by ``GAP_DEG`` without the object, and the run through (or nearest
-    to) the start is the object; otherwise the whole side is swept and the longest run
-    is the object.
+    Each side of the sweep is an array of angles going outward from the start. Pings
+    whose echoes are the object's form runs; runs less than ``GAP_DEG`` apart are one (a
+    lost ping inside the object does not split it). With ``early_stop`` a side ends once
+    a run has been followed by ``GAP_DEG`` without the object, and the run through (or
+    nearest to) the start is the object; otherwise the whole side is swept and the
+    longest run is the object.
+
+    The sides are cast together, a batch of angles of each side per cast (``first``: the
+    first batch's size per side, where the side is expected to end; then ``2 GAP + 1``
+    more at a time); pings past a side's end are not kept. ``make_dirs`` gives the beam
+    axes of an array of angles, ``is_object`` which of their echo ranges (NaN: none) are
+    the object's.
 
     A side ends early at a pose the robot cannot take. When it ends there while the
     object was still heard within ``GAP_DEG`` (its edge was not found), or the first pose
@@ -51,38 +57,51 @@ def sweep(
     """
     s.hold_position()
     gap = max(2, int(math.ceil(GAP_DEG / step)))
+    more = 2 * gap + 1 if early_stop else MAX_SWEEP_PINGS
+    size = list(first) if first is not None else [3 * gap + 1 if early_stop else more] * len(sides)
+    cursor = [0] * len(sides)
+    done = [False] * len(sides)
+    seen, off = [False] * len(sides), [0] * len(sides)
+    side_on: list[list[bool]] = [[] for _ in sides]
     angles: list[float] = []
     on: list[bool] = []
-    # Pings are cast a chunk of angles at a time; those past a side's end are discarded.
-    chunk = 3 * gap + 1 if early_stop else MAX_SWEEP_PINGS
-    for side in sides:
-        seen, off, done = False, 0, False
-        mark = len(on)
-        for c0 in range(0, len(side), chunk):
-            part = side[c0 : c0 + chunk]
-            origins = rows(origin, len(part))
-            pings = s.ping_line(origins, np.array([make_dir(a) for a in part]), heading)
-            for i, (a, p) in enumerate(zip(part, pings)):
-                if p is None:
-                    s.discard(pings[i + 1 :])
-                    if len(on) == mark or any(on[max(mark, len(on) - gap) :]):
+    while True:
+        active = [j for j in range(len(sides)) if not done[j] and cursor[j] < len(sides[j])]
+        if not active:
+            break
+        parts = [sides[j][cursor[j] : cursor[j] + size[j]] for j in active]
+        batch = np.concatenate(parts)
+        line = s.cast(rows(origin, len(batch)), make_dirs(batch), heading)
+        flags = is_object(line.ranges, batch).tolist()
+        taken = line.taken.tolist()
+        used: list[int] = []
+        start = 0
+        for j, part in zip(active, parts):
+            mine = side_on[j]
+            for i in range(start, start + len(part)):
+                used.append(i)
+                if not taken[i]:
+                    if not mine or any(mine[-gap:]):
+                        s.keep(line, used)
                         s.hold = None
                         return None
-                    done = True
+                    done[j] = True
                     break
-                v = is_object(p, a)
-                angles.append(float(a))
+                v = flags[i]
+                angles.append(float(batch[i]))
                 on.append(v)
+                mine.append(v)
                 if v:
-                    seen, off = True, 0
-                elif seen and early_stop:
-                    off += 1
-                    if off >= gap:
-                        s.discard(pings[i + 1 :])
-                        done = True
+                    seen[j], off[j] = True, 0
+                elif seen[j] and early_stop:
+                    off[j] += 1
+                    if off[j] >= gap:
+                        done[j] = True
                         break
-            if done:
-                break
+            start += len(part)
+            cursor[j] += len(part)
+            size[j] = more
+        s.keep(line, used)
     s.hold = None
     order = np.argsort(angles, kind="stable")
     ang = np.asarray(angles)[order]
@@ -105,24 +124,34 @@ def sweep_angles(limit: float, step: float) -> np.ndarray:
     return np.arange(0.0, limit + 1e-9, step)
 
 
+def expected_pings(half_width: float, distance: float, beam, step: float) -> int:
+    """Pings of one side of a sweep until its end, as the silhouette lets one expect: out
+    to where the beam's rim (one sigma of jitter wide) leaves an object ``half_width``
+    (m) across at ``distance`` (m), then ``GAP_DEG``."""
+    gap = max(2, int(math.ceil(GAP_DEG / step)))
+    edge = math.degrees(math.atan2(half_width, distance)) + beam.half_angle_deg
+    return int(math.ceil((edge + beam.edge_jitter_deg) / step)) + gap + 1
+
+
 def h_sweep(s: ArmSonar, sighting, d: float, theta: float, step: float) -> float | None:
     spot, u, gate = sensing_geometry(sighting, d, theta)
     origin = np.array([spot[0], spot[1], in_to_m(SWEEP_HEIGHT_IN)])
     yaw0 = math.atan2(-u[1], -u[0])
 
-    def make_dir(a):
-        y = yaw0 + math.radians(a)
-        return np.array([math.cos(y), math.sin(y), 0.0])
+    def make_dirs(a):
+        y = yaw0 + np.radians(a)
+        return np.c_[np.cos(y), np.sin(y), np.zeros(len(a))]
+
+    def is_object(r, a):
+        return r < gate  # NaN (no echo) is not
 
     angles = sweep_angles(MAX_SWEEP_DEG, step)
-    return sweep(
-        s,
-        make_dir,
-        origin,
-        [angles, -angles[1:]],
-        lambda p, a: p.range is not None and p.range < gate,
-        step,
-    )
+    near = in_to_m(d) + sighting.near_face(theta)
+    first = [
+        expected_pings(sighting.near_face(theta + sign * 90.0), near, s.beam, step)
+        for sign in (1.0, -1.0)
+    ]
+    return sweep(s, make_dirs, origin, [angles, -angles[1:]], is_object, step, first=first)
 
 
 def v_sweep(s: ArmSonar, sighting, d: float, theta: float, step: float) -> float | None:
@@ -134,19 +163,19 @@ def v_sweep(s: ArmSonar, sighting, d: float, theta: float, step: float) -> float
     edge = math.radians(s.beam.half_angle_deg + 3 * s.beam.edge_jitter_deg)
     margin = in_to_m(0.5)
 
-    def make_dir(a):
-        e = math.radians(a)
-        return np.array([-u[0] * math.cos(e), -u[1] * math.cos(e), math.sin(e)])
+    def make_dirs(a):
+        e = np.radians(a)
+        return np.c_[-u[0] * np.cos(e), -u[1] * np.cos(e), np.sin(e)]
 
-    def is_object(p, a):
-        e = math.radians(a)
-        if p.range is None or p.range >= gate / max(0.1, math.cos(e)):
-            return False
+    def is_object(r, a):
+        e = np.radians(a)
         steepest = edge - e  # depression of the beam's lowest ray
-        return steepest <= 0 or p.range < h / math.sin(min(math.pi / 2, steepest)) - margin
+        floor = h / np.sin(np.minimum(math.pi / 2, np.maximum(steepest, 1e-9))) - margin
+        near = r < gate / np.maximum(0.1, np.cos(e))
+        return near & ((steepest <= 0) | (r < floor))
 
     angles = sweep_angles(MAX_SWEEP_DEG, step)
-    return sweep(s, make_dir, origin, [angles, -angles[1:]], is_object, step)
+    return sweep(s, make_dirs, origin, [angles, -angles[1:]], is_object, step)
 
 
 def s_sweep(s: ArmSonar, sighting, d: float, theta: float, step: float) -> float | None:
@@ -163,16 +192,14 @@ def s_sweep(s: ArmSonar, sighting, d: float, theta: float, step: float) -> float
     edge = math.radians(s.beam.half_angle_deg + 3 * s.beam.edge_jitter_deg)
     margin = in_to_m(0.5)
 
-    def make_dir(a):  # a: degrees from straight down toward the object
-        e = math.radians(a)
-        return np.array([-u[0] * math.sin(e), -u[1] * math.sin(e), -math.cos(e)])
+    def make_dirs(a):  # a: degrees from straight down toward the object
+        e = np.radians(a)
+        return np.c_[-u[0] * np.sin(e), -u[1] * np.sin(e), -np.cos(e)]
 
-    def is_object(p, a):
-        if p.range is None:
-            return False
-        dip = math.pi / 2 - math.radians(a)  # depression of the axis below horizontal
-        floor = h / math.sin(min(math.pi / 2, dip + edge))
-        return p.range < floor - margin
+    def is_object(r, a):
+        dip = math.pi / 2 - np.radians(a)  # depression of the axis below horizontal
+        floor = h / np.sin(np.minimum(math.pi / 2, dip + edge))
+        return r < floor - margin
 
     angles = sweep_angles(90.0 + S_SWEEP_LAST_DEG, step)
-    return sweep(s, make_dir, origin, [angles], is_object, step, heading, early_stop=False)
+    return sweep(s, make_dirs, origin, [angles], is_object, step, heading, early_stop=False)
