@@ -198,6 +198,77 @@ def sweeps(slugs, repeats: int) -> None:
             os.environ["HERO_SIM_RAYS"] = saved
 
 
+#: The procedures of the per-procedure table, on the 16 oz tumbler (and where they run).
+PROCEDURE_CASES = (
+    ("H-Sweep-1", 6),
+    ("H-Sweep-5", 6),
+    ("V-Sweep-1", 6),
+    ("V-Sweep-5", 6),
+    ("S-Sweep-1", 6),
+    ("H-Scan-0.3", 6),
+    ("D-Scan-0.3", 6),
+    ("H-Sweep-1", 24),
+)
+
+
+def procedure_figures(slug: str, repeats: int) -> list[dict]:
+    """Per procedure instance (noise on, Embree): CPU seconds (median of ``repeats``), its
+    pings and rays, and one bare ``embreex`` call on exactly those rays (the pings' cones
+    from their origins), CPU median of as many calls. Uses only APIs every checkout of
+    the project has (``run_procedure``, ``Ping``, ``raycast.caster``)."""
+    import mujoco
+
+    from hero_sim.senses import procedures, raycast, sonar, vision
+    from hero_sim.world.catalog import get_object
+    from hero_sim.world.scene import World
+
+    os.environ["HERO_SIM_RAYS"] = "embree"
+    world = World(get_object(slug))
+    sighting = vision.observe(world, keep_images=False)
+    rng = np.random.default_rng(0)
+    out = []
+    for name, dist in PROCEDURE_CASES:
+
+        def run(name=name, dist=dist):
+            return procedures.run_procedure(world, name, dist, 0, sighting=sighting, rng=rng)
+
+        r = run()
+        _, cpu = _times(run, repeats)
+        origins = np.concatenate([np.repeat(p.origin[None], len(p.directions), 0) for p in r.pings])
+        dirs = np.concatenate([p.directions for p in r.pings])
+        mujoco.mj_kinematics(world.model, world.data)
+        built = raycast.caster(world.model, sonar.SONAR_GROUPS).scene(world.data, world.model)
+        o32, d32 = origins.astype(np.float32), dirs.astype(np.float32)
+        _, bare = _times(lambda b=built, o=o32, d=d32: b.scene.run(o, d), max(repeats, 20))
+        out.append(
+            {
+                "procedure": name,
+                "distance_in": dist,
+                "pings": len(r.pings),
+                "rays": len(dirs),
+                "cpu_s": statistics.median(cpu),
+                "bare_s": statistics.median(bare),
+            }
+        )
+    return out
+
+
+def print_procedures(rows: list[dict], label: str = "") -> None:
+    print(
+        f"\nProcedures on the 16 oz tumbler, noise on, Embree{label} (CPU medians): effective "
+        "rays/s within the procedure against one bare embreex call on the same rays, and "
+        "the work per ping beyond that call"
+    )
+    for r in rows:
+        eff, bare = r["rays"] / r["cpu_s"], r["rays"] / r["bare_s"]
+        beyond = (r["cpu_s"] - r["bare_s"]) / r["pings"] * 1e6
+        print(
+            f"  {r['procedure']:10s} {r['distance_in']:2d} in: {r['cpu_s'] * 1e3:6.2f} ms, "
+            f"{r['pings']:3d} pings, {r['rays']:5d} rays; {eff / 1e6:5.2f} M rays/s against "
+            f"{bare / 1e6:5.2f} bare ({bare / eff:4.1f}x below); {beyond:5.0f} us per ping beyond"
+        )
+
+
 def rest(slug: str, repeats: int) -> None:
     from hero_sim.robot import motion
     from hero_sim.senses import procedures, vision
@@ -251,7 +322,9 @@ def run_phase(scenario: str, json_out: str | None = None) -> None:
     t0 = time.perf_counter()
     knowledge = prepare_knowledge(sc)
     prepared = time.perf_counter() - t0
-    spec = plan_runs(sc.task(), ["cs-id3"], sc.seed, knowledge)[0]
+    # A checkout from before the task layer had its own spec takes the scenario itself.
+    task = sc.task() if hasattr(sc, "task") else sc
+    spec = plan_runs(task, [sc.learners[0]], sc.seed, knowledge)[0]
     count = {"procedures": 0, "pings": 0, "cpu": 0.0}
     real = procedures.run_procedure
 
@@ -330,6 +403,111 @@ def run_phase_against(scenario: str, other: str, repeat: int) -> None:
         print(f"  other / this, {what}: {ratio:.2f}x (above 1: this checkout is faster)")
 
 
+#: The sensing-heavy run: ID3 measures all 72 features of every object (its discrimination
+#: distance is infinite), 30 presentations of six catalog objects, with sonar noise.
+SENSING_HEAVY = """kind = "robot"
+description = "Sensing-heavy: ID3 measures all 72 features of 30 presentations of six objects"
+seed = 0
+learners = ["id3"]
+training = ["soda-can-upright", "tumbler-16oz-lying", "closed-box-11x9x12",
+            "open-box-lying-side", "coffee-cup-8oz", "soda-bottle-upright"]
+orders = 1
+start_distances = [35]
+start_orientations = [250]
+noise = true
+grasp_costs = "table5"
+window = 30
+max_objects = 30
+"""
+
+#: Whole-process runs of ``cshero``: the sensing-heavy run, and the bundled expanded
+#: experiment with two workers.
+COMMANDS = {
+    "heavy": ["run", "{heavy}", "--no-rrd", "--quiet"],
+    "expanded": ["run", "expanded", "--workers", "2", "--no-rrd", "--quiet"],
+}
+
+
+def _env_for(code: Path) -> dict:
+    env = dict(os.environ)
+    parts = [str(code), *filter(None, env.get("PYTHONPATH", "").split(os.pathsep))]
+    env["PYTHONPATH"] = os.pathsep.join(parts)
+    return env
+
+
+def whole_process(which: str, code: Path, tmp: Path) -> dict:
+    """CPU (user + system, the process and its workers) and wall seconds of one
+    ``cshero`` run of ``COMMANDS[which]`` importing the checkout at ``code``."""
+    import resource
+
+    heavy = tmp / "sensing_heavy.toml"
+    heavy.write_text(SENSING_HEAVY)
+    args = [a.format(heavy=heavy) for a in COMMANDS[which]]
+    cmd = [sys.executable, "-c", "import sys; from hero_sim.cli import main; sys.exit(main())"]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    env = _env_for(code)
+    subprocess.run([*cmd, *args], check=True, env=env, cwd=tmp, stdout=subprocess.DEVNULL)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return {"code": str(code), "cpu_s": cpu, "wall_s": wall}
+
+
+def procedures_child(repeats: int, json_out: str) -> None:
+    Path(json_out).write_text(json.dumps(procedure_figures("tumbler-16oz-upright", repeats)))
+
+
+def against(mode: str, other: str, repeat: int, repeats: int) -> None:
+    """``repeat`` runs of this checkout alternating with as many of ``other``'s (this,
+    the other, this, ...), each in a fresh process; every run and both medians."""
+    this = Path(__file__).resolve().parents[1]  # this script's checkout, whatever is installed
+    codes = {"this": this, "other": Path(other).resolve()}
+    runs: dict[str, list] = {"this": [], "other": []}
+    for _ in range(repeat):
+        for which, code in codes.items():
+            with tempfile.TemporaryDirectory() as tmp:
+                if mode == "procedures":
+                    out = Path(tmp) / "procedures.json"
+                    cmd = [sys.executable, __file__, "--procedures", "--repeats", str(repeats)]
+                    subprocess.run([*cmd, "--json", str(out)], check=True, env=_env_for(code))
+                    runs[which].append(json.loads(out.read_text()))
+                else:
+                    runs[which].append(whole_process(mode, code, Path(tmp)))
+            print(f"  ran {which} ({codes[which]})", flush=True)
+    print(f"\n{mode}: {repeat} runs of each checkout, alternating; medians")
+    if mode == "procedures":
+        med = {}
+        for which, rs in runs.items():
+            rows = []
+            for i, row in enumerate(rs[0]):
+                rows.append(
+                    {
+                        **row,
+                        "cpu_s": statistics.median(r[i]["cpu_s"] for r in rs),
+                        "bare_s": statistics.median(r[i]["bare_s"] for r in rs),
+                    }
+                )
+            med[which] = rows
+            print_procedures(rows, f" ({which}: {codes[which]})")
+        print("\n  other / this, CPU per procedure instance:")
+        for a, b in zip(med["this"], med["other"]):
+            print(
+                f"  {a['procedure']:10s} {a['distance_in']:2d} in: {b['cpu_s'] / a['cpu_s']:.2f}x"
+            )
+        return
+    for which, rs in runs.items():
+        cpus = ", ".join(f"{r['cpu_s']:.1f}" for r in rs)
+        walls = ", ".join(f"{r['wall_s']:.1f}" for r in rs)
+        print(f"  {which:5s} {codes[which]}: CPU {cpus} s; wall {walls} s")
+    for key, what in (("cpu_s", "CPU"), ("wall_s", "wall")):
+        m = {w: statistics.median(r[key] for r in rs) for w, rs in runs.items()}
+        print(
+            f"  {what}: this {m['this']:.1f} s, other {m['other']:.1f} s; other / this "
+            f"{m['other'] / max(m['this'], 1e-9):.2f}x (above 1: this checkout is faster)"
+        )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=20)
@@ -337,6 +515,14 @@ def main() -> None:
         "--object", default="closed-box-11x9x12", help="object of the tour and the large sweep"
     )
     ap.add_argument("--quick", action="store_true", help="ray rates and sweeps only")
+    ap.add_argument(
+        "--procedures", action="store_true", help="only the per-procedure table (tumbler)"
+    )
+    ap.add_argument(
+        "--whole",
+        choices=sorted(COMMANDS),
+        help="with --against: whole-process cshero runs (heavy: the sensing-heavy run)",
+    )
     ap.add_argument("--run", metavar="SCENARIO", help="only time a robot scenario's run phase")
     ap.add_argument(
         "--against",
@@ -346,8 +532,10 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, help="with --against: runs of each (default 3)")
     ap.add_argument("--json", metavar="FILE", help=argparse.SUPPRESS)  # --against's children
     args = ap.parse_args()
-    if args.against and not args.run:
-        ap.error("--against needs --run SCENARIO")
+    if args.against and not (args.run or args.procedures or args.whole):
+        ap.error("--against needs --run SCENARIO, --procedures or --whole heavy|expanded")
+    if args.whole and not args.against:
+        ap.error("--whole goes with --against DIR (it times both checkouts)")
     if args.against and not (Path(args.against) / "hero_sim" / "__init__.py").is_file():
         ap.error(f"--against {args.against}: not a checkout of this project (no hero_sim/ there)")
     if args.repeat is not None and not args.against:
@@ -356,6 +544,16 @@ def main() -> None:
         ap.error(f"--repeat {args.repeat}: at least 1 run of each checkout")
     if args.run and args.against:
         run_phase_against(args.run, args.against, args.repeat or 3)
+        return
+    if args.against:
+        mode = "procedures" if args.procedures else args.whole
+        against(mode, args.against, args.repeat or 3, args.repeats)
+        return
+    if args.procedures:
+        if args.json:
+            procedures_child(args.repeats, args.json)
+        else:
+            print_procedures(procedure_figures("tumbler-16oz-upright", args.repeats))
         return
     if args.run:
         run_phase(args.run, args.json)
@@ -366,6 +564,7 @@ def main() -> None:
     for slug in ("tumbler-16oz-upright", "closed-box-11x9x12"):
         ray_rates(slug, args.repeats)
     sweeps(dict.fromkeys(("tumbler-16oz-upright", "closed-box-2x2x2", args.object)), args.repeats)
+    print_procedures(procedure_figures("tumbler-16oz-upright", args.repeats))
     if not args.quick:
         rest(args.object, args.repeats)
 

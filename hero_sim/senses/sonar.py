@@ -226,6 +226,9 @@ class _Cache:
             cphi += list(np.cos(phi))
             sphi += list(np.sin(phi))
         self.frac = np.array(fr)
+        # Each ray's ring, and the rings' fractions: a cone's sines and cosines are taken
+        # once per ring (the same products, so the same bits as per ray).
+        self.rings, self.ring = np.unique(self.frac, return_inverse=True)
         self.cphi = np.array(cphi)
         self.sphi = np.array(sphi)
         self.nominal = beam.cone()
@@ -428,12 +431,12 @@ def _cones(cache: _Cache, beam: BeamModel, k: int, edge: np.ndarray | None):
     if edge is None:
         return np.broadcast_to(cache.nominal, (k, n, 3))
     half = np.maximum(0.5, beam.half_angle_deg + beam.edge_jitter_deg * edge)
-    t = np.radians(half)[:, None] * cache.frac  # (k, n)
-    st = np.sin(t)
+    t = np.radians(half)[:, None] * cache.rings  # (k, rings)
+    st = np.sin(t)[:, cache.ring]
     local = np.empty((k, n, 3))
     np.multiply(st, cache.cphi, out=local[:, :, 0])
     np.multiply(st, cache.sphi, out=local[:, :, 1])
-    np.cos(t, out=local[:, :, 2])
+    local[:, :, 2] = np.cos(t)[:, cache.ring]
     return local
 
 
