@@ -19,6 +19,8 @@ from .placement import REACHES, aim, placer, wrist_reaches
 _DOWN = (0.0, 0.0, -1.0)
 #: A sonar aim's five numbers as bytes, to compare exactly (signed zeros too).
 _AIM = struct.Struct("5d")
+#: A beam's tilt (dz, horizontal part, pitch) as bytes: the arm's joints depend on it alone.
+_TILT = struct.Struct("3d")
 
 
 @dataclass(frozen=True)
@@ -330,8 +332,10 @@ def solve_line(robot, points: np.ndarray, aims: list, reaches):
     ``facing`` from the first wrist reach (or ``reaches[i]``, clamped as
     :func:`pose_sonar` clamps it), written out in one loop -- the same operations in
     the same order, so the same bits (tests/hero_sim/robot/test_kinematics.py checks
-    it). A pose at the same height (bit for bit), with the same aim and wrist reach
-    asked as the one before, shares its joints: only the base moves along a line."""
+    it). A pose at the same height (bit for bit), with the same wrist reach asked and
+    an aim of the same tilt (``dz``, horizontal part and pitch, bit for bit) as the one
+    before, shares its joints: only the base moves, along a line or about the sonar (a
+    sweep turning the beam sideways)."""
     acos, atan2, sin, sqrt = math.acos, math.atan2, math.sin, math.sqrt
     arm = robot.arm
     ls = arm.tool_length["sonar"]
@@ -346,17 +350,20 @@ def solve_line(robot, points: np.ndarray, aims: list, reaches):
     z = points[:, 2].copy().view(np.int64)  # heights' bits
     same_z = [False, *(z[1:] == z[:-1]).tolist()]
     out = []
-    last = None  # the aim, reach asked and solution of the pose before
+    last = None  # the tilt, reach asked and solution of the pose before
+    tilt_of, tilt, prev = _TILT.pack, b"", None
     for i, (ox, oy, oz) in enumerate(points.tolist()):
         aim = aims[i]
         asked = first if reaches is None else reaches[i]
-        if last is not None and same_z[i] and last[0] is aim and last[1] == asked:
-            ok, reach, r, c, s, q = last[2]
+        dz, horizontal, yaw, pitch, c, s, cp, sp = aim
+        if aim is not prev:  # the aim's tilt, bit for bit
+            tilt, prev = tilt_of(dz, horizontal, pitch), aim
+        if last is not None and same_z[i] and last[0] == tilt and last[1] == asked:
+            ok, reach, r, q = last[2]
             sx, sy = ox - r * c, oy - r * s
-            base = (sx - c * sh0 + s * sh1, sy - s * sh0 - c * sh1, aim[2])
+            base = (sx - c * sh0 + s * sh1, sy - s * sh0 - c * sh1, yaw)
             out.append([ok, reach, base, q])
             continue
-        dz, horizontal, yaw, pitch, c, s, cp, sp = aim
         wz = oz - ls * dz - sh2
         max_r2 = reach2 - wz * wz
         longest = sqrt(max_r2) if max_r2 > 0.0 else 0.0
@@ -377,5 +384,5 @@ def solve_line(robot, points: np.ndarray, aims: list, reaches):
                 ok = False
                 q[j] = min(hi, max(lo, q[j]))
         out.append([ok, reach, base, q])
-        last = (aim, asked, (ok, reach, r, c, s, q))
+        last = (tilt, asked, (ok, reach, r, q))
     return out
