@@ -35,12 +35,6 @@ class PoseStats:
     colliding: int = 0
     max_penetration_m: float = 0.0
 
-    def verify(self, robot) -> None:
-        depth = robot.contact_depth()
-        if depth > 0.0:
-            self.colliding += 1
-            self.max_penetration_m = max(self.max_penetration_m, depth)
-
     def tally(self, ok: np.ndarray, depth: np.ndarray) -> None:
         """Count poses planned (``ok``: taken) and the collision depths of those taken."""
         self.checked += len(ok)

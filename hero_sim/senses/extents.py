@@ -36,7 +36,7 @@ def main_extent(on: np.ndarray, min_run: int = 2) -> tuple[int, int] | None:
     return runs[0][0], runs[-1][1]
 
 
-def count_dips(ranges: Sequence[float | None]) -> int:
+def count_dips(ranges: Sequence[float | None] | np.ndarray) -> int:
     """Pings whose echo is deeper than nearer echoes on both sides by HOLE_DEPTH_IN."""
     r = np.array([np.nan if x is None else x for x in ranges], dtype=float)
     if len(r) < 3:
@@ -58,7 +58,7 @@ def edge_corrected_extent(pos: np.ndarray, ranges: np.ndarray, beam: BeamModel) 
     return max(0.0, float(pos[-1] - pos[0]) + in_to_m(SCAN_STEP_IN) - footprint)
 
 
-def bracketed(missing: Sequence[bool], i0: int, i1: int) -> bool:
+def bracketed(missing: Sequence[bool] | np.ndarray, i0: int, i1: int) -> bool:
     """Whether a line's object extent ``i0..i1`` has a ping taken just outside each end
     (or ends at the line's end): then its edges were found, not cut off by a pose the
     robot could not take."""

@@ -8,6 +8,12 @@ pose the robot *commanded* (what it believes), so the arm's positioning jitter i
 measurement error. Nothing here reads catalog dimensions: the only inputs are the
 sighting (centre, axis, near faces) and the pings.
 
+A procedure poses and casts its pings in a few batches (:meth:`ArmSonar.cast`: every pose
+of a batch planned at once, every ping of it cast in one ray-engine call, the noise of
+all of them drawn together): a sweep's two sides together, first as many angles as the
+silhouette lets it expect, then a few more at a time; one scan row; the D-Scan's next
+line on each side; a survey line. Pings cast past a sweep's end are not kept.
+
 How each procedure derives its features (heights above the floor, in inches):
 
 * ``H-Sweep-1`` / ``H-Sweep-5`` -> ``Width-Degree-1`` / ``-5``: the sonar, 1 in above the

@@ -34,7 +34,7 @@ def sweep(
     step: float,
     heading=None,
     early_stop: bool = True,
-    first: Sequence[int] | None = None,
+    expected: Sequence[int] | None = None,
 ) -> float | None:
     """Run a sweep and return the angular extent of the object's echoes.
 
@@ -45,7 +45,7 @@ def sweep(
     nearest to) the start is the object; otherwise the whole side is swept and the
     longest run is the object.
 
-    The sides are cast together, a batch of angles of each side per cast (``first``: the
+    The sides are cast together, a batch of angles of each side per cast (``expected``: the
     first batch's size per side, where the side is expected to end; then ``2 GAP + 1``
     more at a time); pings past a side's end are not kept. ``make_dirs`` gives the beam
     axes of an array of angles, ``is_object`` which of their echo ranges (NaN: none) are
@@ -57,52 +57,80 @@ def sweep(
     """
     s.hold_position()
     gap = max(2, int(math.ceil(GAP_DEG / step)))
-    more = 2 * gap + 1 if early_stop else MAX_SWEEP_PINGS
-    size = list(first) if first is not None else [3 * gap + 1 if early_stop else more] * len(sides)
-    cursor = [0] * len(sides)
-    done = [False] * len(sides)
-    seen, off = [False] * len(sides), [0] * len(sides)
-    side_on: list[list[bool]] = [[] for _ in sides]
-    angles: list[float] = []
-    on: list[bool] = []
-    while True:
-        active = [j for j in range(len(sides)) if not done[j] and cursor[j] < len(sides[j])]
-        if not active:
-            break
-        parts = [sides[j][cursor[j] : cursor[j] + size[j]] for j in active]
-        batch = np.concatenate(parts)
+    walk = _Sides(sides, gap, early_stop, expected)
+    while (batch := walk.next_batch()) is not None:
         line = s.cast(rows(origin, len(batch)), make_dirs(batch), heading)
-        flags = is_object(line.ranges, batch).tolist()
-        taken = line.taken.tolist()
+        used, lost = walk.take(line.taken.tolist(), is_object(line.ranges, batch).tolist())
+        s.keep(line, used)
+        if lost:
+            s.hold = None
+            return None
+    s.hold = None
+    return _extent(walk.angles, walk.on, gap, step, early_stop)
+
+
+class _Sides:
+    """Where each side of a sweep stands: the next angles to cast, whether it has ended,
+    and the object pings heard so far (see :func:`sweep`)."""
+
+    def __init__(self, sides, gap: int, early_stop: bool, expected):
+        self.sides, self.gap, self.early_stop = sides, gap, early_stop
+        self.more = 2 * gap + 1 if early_stop else MAX_SWEEP_PINGS
+        default = [3 * gap + 1 if early_stop else self.more] * len(sides)
+        self.size = list(expected) if expected is not None else default
+        self.cursor = [0] * len(sides)
+        self.done = [False] * len(sides)
+        self.seen, self.off = [False] * len(sides), [0] * len(sides)
+        self.side_on: list[list[bool]] = [[] for _ in sides]
+        self.angles: list[float] = []
+        self.on: list[bool] = []
+        self.parts: list = []
+        self.batch = np.zeros(0)
+
+    def next_batch(self) -> np.ndarray | None:
+        """The angles of the next cast: the next few of every side still going."""
+        c, n = self.cursor, self.size
+        going = [j for j, a in enumerate(self.sides) if not self.done[j] and c[j] < len(a)]
+        if not going:
+            return None
+        self.parts = [(j, self.sides[j][c[j] : c[j] + n[j]]) for j in going]
+        self.batch = np.concatenate([part for _, part in self.parts])
+        return self.batch
+
+    def take(self, taken: list[bool], flags: list[bool]) -> tuple[list[int], bool]:
+        """Follow each side through its pings of the last batch: the pings used (a side's
+        up to where it ended) and whether the object's edge was lost to a pose the robot
+        cannot take (then the sweep has no value)."""
         used: list[int] = []
-        start = 0
-        for j, part in zip(active, parts):
-            mine = side_on[j]
+        start, gap = 0, self.gap
+        for j, part in self.parts:
+            mine = self.side_on[j]
             for i in range(start, start + len(part)):
                 used.append(i)
                 if not taken[i]:
                     if not mine or any(mine[-gap:]):
-                        s.keep(line, used)
-                        s.hold = None
-                        return None
-                    done[j] = True
+                        return used, True
+                    self.done[j] = True
                     break
                 v = flags[i]
-                angles.append(float(batch[i]))
-                on.append(v)
+                self.angles.append(float(self.batch[i]))
+                self.on.append(v)
                 mine.append(v)
                 if v:
-                    seen[j], off[j] = True, 0
-                elif seen[j] and early_stop:
-                    off[j] += 1
-                    if off[j] >= gap:
-                        done[j] = True
+                    self.seen[j], self.off[j] = True, 0
+                elif self.seen[j] and self.early_stop:
+                    self.off[j] += 1
+                    if self.off[j] >= gap:
+                        self.done[j] = True
                         break
             start += len(part)
-            cursor[j] += len(part)
-            size[j] = more
-        s.keep(line, used)
-    s.hold = None
+            self.cursor[j] += len(part)
+            self.size[j] = self.more
+        return used, False
+
+
+def _extent(angles: list[float], on: list[bool], gap: int, step: float, early_stop: bool):
+    """The angular extent of the object's run among the pings heard (see :func:`sweep`)."""
     order = np.argsort(angles, kind="stable")
     ang = np.asarray(angles)[order]
     flags = np.asarray(on)[order]
@@ -110,10 +138,10 @@ def sweep(
     if not runs:
         return 0.0
     if early_stop:
-        start = float(np.argmin(np.abs(ang)))
+        mid = float(np.argmin(np.abs(ang)))
         first, last = min(
             runs,
-            key=lambda r: 0 if r[0] <= start <= r[1] else min(abs(r[0] - start), abs(r[1] - start)),
+            key=lambda r: 0 if r[0] <= mid <= r[1] else min(abs(r[0] - mid), abs(r[1] - mid)),
         )
     else:
         first, last = max(runs, key=lambda r: (ang[r[1]] - ang[r[0]], -r[0]))
@@ -147,11 +175,11 @@ def h_sweep(s: ArmSonar, sighting, d: float, theta: float, step: float) -> float
 
     angles = sweep_angles(MAX_SWEEP_DEG, step)
     near = in_to_m(d) + sighting.near_face(theta)
-    first = [
+    expected = [
         expected_pings(sighting.near_face(theta + sign * 90.0), near, s.beam, step)
         for sign in (1.0, -1.0)
     ]
-    return sweep(s, make_dirs, origin, [angles, -angles[1:]], is_object, step, first=first)
+    return sweep(s, make_dirs, origin, [angles, -angles[1:]], is_object, step, expected=expected)
 
 
 def v_sweep(s: ArmSonar, sighting, d: float, theta: float, step: float) -> float | None:
