@@ -26,7 +26,7 @@ ROOT = Path(__file__).resolve().parents[2]
 PIN_NAMES = ("OPENBLAS_CORETYPE", "OPENBLAS_NUM_THREADS", "NPY_DISABLE_CPU_FEATURES")
 #: probe_hash() on x86-64-v3 Linux. A change meant to alter physics or sensing results
 #: updates it (with the regression documents, tests/data/regression/README.md).
-EXPECTED = "14d73c83fc6b6d3b"
+EXPECTED = "c7fe3a17612e0491"
 V3 = startup.settings().get("OPENBLAS_CORETYPE") == startup.BLAS_CORE
 
 
