@@ -22,6 +22,8 @@ from __future__ import annotations
 
 import copy
 import json
+import os
+import stat
 import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -163,13 +165,26 @@ def to_json_text(doc: Mapping) -> str:
 
 
 def write_json(doc: Mapping, target: str | Path) -> None:
-    """Write ``doc`` to a file, atomically, or to stdout for ``"-"``."""
+    """Write ``doc`` to a file, atomically; to stdout for ``"-"``; and to an existing device
+    or pipe (``/dev/stdout``) as a stream. A symlink's target is what is replaced."""
     text = to_json_text(doc)
     if str(target) == "-":
         sys.stdout.write(text)
         sys.stdout.flush()
-    else:
-        write_atomic(target, text)
+        return
+    path = Path(target)
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        mode = 0
+    if stat.S_ISCHR(mode) or stat.S_ISFIFO(mode):
+        try:
+            with open(path, "w", encoding="utf-8") as f:
+                f.write(text)
+        except OSError as exc:
+            raise OutputError(f"cannot write {target}: {exc.strerror or exc}") from None
+        return
+    write_atomic(path.resolve() if path.is_symlink() else path, text)
 
 
 def write_atomic(target: str | Path, text: str) -> None:

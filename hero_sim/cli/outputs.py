@@ -6,8 +6,10 @@ same files at once."""
 from __future__ import annotations
 
 import contextlib
+import errno
 import fcntl
 import os
+import stat
 import sys
 import tempfile
 from collections.abc import Iterable, Iterator
@@ -19,12 +21,35 @@ from hero_sim.errors import OutputError
 STDOUT = "-"
 
 
+# The longest name a file of an output gets beside it while it is written: the atomic
+# replacement's ".NAME.XXXXXXXX.tmp" and a recording's "NAME.partial".
+_TEMP_EXTRA = len("..12345678.tmp")
+NAME_MAX = 255
+
+
+def is_stream(path: str | Path | None) -> bool:
+    """Whether ``path`` is written as a stream (stdout, or an existing device or pipe such
+    as ``/dev/stdout`` or ``/dev/null``) rather than replaced atomically."""
+    if path is None:
+        return False
+    if str(path) == STDOUT:
+        return True
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        return False
+    return stat.S_ISCHR(mode) or stat.S_ISFIFO(mode)
+
+
 def check_writable(path: str | None, flag: str) -> None:
     """Raise :class:`OutputError` unless ``path`` (a file to be written) can be created.
 
-    The folder is created when missing (as ``runs/`` is); an empty path, an existing folder
-    or other non-regular file (``/dev/null``) at ``path``, a path under a file, or a folder
-    where no file can be created (tried for real) are errors naming the flag.
+    The folder is created when missing (as ``runs/`` is); an empty path, a path ending in
+    ``/``, an existing folder, a name too long for the file or its temporary beside it, a
+    path under a file, or a folder where no file can be created (tried for real) are
+    errors naming the flag. A symlink is followed (its target is what is written); a
+    device or a pipe is written as a stream, so it must be open for writing now (a FIFO
+    with a reader).
     """
     try:
         _check_writable(path, flag)
@@ -37,9 +62,20 @@ def _check_writable(path: str | None, flag: str) -> None:
         return
     if not str(path).strip():
         raise OutputError(f"{flag}: the path is empty; give a file name (or '-' for stdout)")
-    p = Path(path)
-    if p.is_dir():
+    if str(path).endswith(("/", os.sep)) or Path(path).is_dir():
         raise OutputError(f"{flag} {path}: is a directory; give a file name")
+    if is_stream(path):
+        _check_stream(path, flag)
+        return
+    try:
+        p = Path(path).resolve() if Path(path).is_symlink() else Path(path)
+    except RuntimeError:  # Python 3.11 reports a loop of symlinks so
+        raise OutputError(f"{flag} {path}: a loop of symlinks; give a file name") from None
+    if len(p.name.encode()) + _TEMP_EXTRA > NAME_MAX:
+        raise OutputError(
+            f"{flag} {path}: the name is too long ({len(p.name.encode())} bytes; at most "
+            f"{NAME_MAX - _TEMP_EXTRA}, to leave room for the temporary file beside it)"
+        )
     parent = p.parent if str(p.parent) else Path(".")
     try:
         parent.mkdir(parents=True, exist_ok=True)
@@ -61,6 +97,18 @@ def _check_writable(path: str | None, flag: str) -> None:
         raise OutputError(f"{flag} {path}: is not a regular file; give a file name")
 
 
+def _check_stream(path: str, flag: str) -> None:
+    """A device or pipe must be writable now, without waiting for a reader."""
+    if path == STDOUT:
+        return
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_NONBLOCK)
+    except OSError as exc:
+        why = "a pipe nobody reads" if exc.errno == errno.ENXIO else exc.strerror or str(exc)
+        raise OutputError(f"{flag} {path}: cannot be written: {why}") from None
+    os.close(fd)
+
+
 def lock_path(path: str | Path) -> Path:
     """The lock file of an output prefix: ``runs/table8-0.json`` (and ``.jsonl``, ``.rrd``)
     -> ``runs/.table8-0.lock``."""
@@ -76,7 +124,8 @@ def lock_outputs(paths: Iterable[str | Path | None]) -> Iterator[list[Path]]:
     Raises:
         OutputError: another process holds one of the locks; the message names its pid.
     """
-    locks = sorted({lock_path(p).resolve() for p in paths if p is not None and str(p) != STDOUT})
+    # an output written as a stream (stdout, a device) has no prefix of files to guard
+    locks = sorted({lock_path(p).resolve() for p in paths if p is not None and not is_stream(p)})
     held: list[int] = []
     try:
         for lock in locks:

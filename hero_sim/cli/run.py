@@ -23,8 +23,9 @@ from hero_sim.results import write_json
 from hero_sim.scenarios import RunOptions, load_scenario, run_scenario
 from hero_sim.sweep import SweepOptions, jsonl_path_for
 from hero_sim.sweep.specs import default_recording_path
+from hero_sim.sweep.stream import check_replaceable
 
-from .outputs import STDOUT, check_writable, human_stream, lock_outputs
+from .outputs import STDOUT, check_writable, human_stream, is_stream, lock_outputs, lock_path
 
 
 def sweep_options(args: argparse.Namespace) -> SweepOptions:
@@ -126,14 +127,16 @@ def run_options(args: argparse.Namespace, scenario) -> tuple[RunOptions, str | N
         sweep = dataclasses.replace(sweep, workers=workers)
     seed = scenario.seed if args.seed is None else args.seed
     target = document_target(args, scenario, seed)
-    stream_base = (
+    stream_base = (  # a document to stdout or a device streams its runs in runs/
         target
-        if target not in (None, STDOUT)
+        if target is not None and not is_stream(target)
         else str(DEFAULT_RUNS_DIR / f"{scenario.name}-{seed}.json")
     )
     stream = None
     if scenario.kind == "robot" or (getattr(scenario, "is_grid", False) and sweep.workers != 1):
         stream = str(jsonl_path_for(stream_base))
+    if stream is not None and not args.resume:
+        check_replaceable(Path(stream))  # a fresh sweep replaces only a stream of its own
     if args.resume and stream is None:
         raise CSHeroError(
             f"--resume continues a sweep from its .jsonl; {scenario.name} streams none "
@@ -142,6 +145,11 @@ def run_options(args: argparse.Namespace, scenario) -> tuple[RunOptions, str | N
     rrd = args.rrd
     if rrd is None and sweep.record and sweep.record_first != 0:
         rrd = str(default_recording_path(scenario.name, seed))
+    if is_stream(stream):
+        raise OutputError(
+            f"the .jsonl stream {stream} is not a regular file (a FIFO or a device); "
+            "pick another --json path"
+        )
     for path, flag in (
         (target, "--json"),
         (stream, "--json"),
@@ -149,10 +157,18 @@ def run_options(args: argparse.Namespace, scenario) -> tuple[RunOptions, str | N
         (rrd, "--rrd"),
     ):
         check_writable(path, flag)
-    check_distinct(
-        [(target, "--json"), (stream, "the .jsonl stream"), (args.save_library, "--save-library")]
-        + [(rrd, "--rrd"), (args.library, "--library")]
-    )
+    for path, flag in ((args.save_library, "--save-library"), (rrd, "--rrd")):
+        if is_stream(path):
+            raise OutputError(
+                f"{flag} {path}: must be a file (it is written beside itself and renamed "
+                "when finished); give a file name"
+            )
+    outputs = [(target, "--json"), (stream, "the .jsonl stream")]
+    outputs += [(args.save_library, "--save-library"), (rrd, "--rrd")]
+    outputs += [(None if rrd is None else f"{rrd}.partial", "the recording's .partial file")]
+    locks = {str(lock_path(p)) for p in (target, rrd) if p is not None and not is_stream(p)}
+    outputs += [(lock, "a lock file") for lock in sorted(locks)]
+    check_distinct(outputs + [(args.library, "--library")])
     if note:  # every flag is valid by now: the note is not followed by an error
         print(note, file=sys.stderr)
     options = RunOptions(

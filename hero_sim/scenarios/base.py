@@ -317,6 +317,8 @@ def read_toml(path: str | Path) -> dict:
         raise ScenarioError(source, None, "no such scenario file") from None
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(source, None, f"not valid TOML: {exc}") from None
+    except RecursionError:
+        raise ScenarioError(source, None, "nested too deeply to be a scenario file") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise ScenarioError(source, None, f"cannot be read: {exc}") from None
 

@@ -81,6 +81,8 @@ def parse(t: Table, name: str) -> SimpleScenario:
     for oname in list(ot.data):
         o = ot.table(oname)
         label = o.get("class", str)
+        if not label.strip():
+            raise o.error("class", "must name the object's class, not be empty")
         vt = o.table("values")
         for fname in vt.data:
             if fname not in by_name:

@@ -97,6 +97,31 @@ def cases() -> list[Case]:
         lib_case("binary", b"\xff\xfe\x00", "lib.json"),
         lib_case("deeply nested", "[" * 100_000 + "]" * 100_000, "lib.json"),
     ]
+    out += [
+        lib_case("examples a number", {**base, "examples": 3}, "examples"),
+        lib_case("an example's values null", ex(values=None), "values"),
+        lib_case("features a string", {**base, "features": "all"}, "features"),
+        lib_case(
+            "an object nested 100000 deep", '{"a":' * 100_000 + "1" + "}" * 100_000, "lib.json"
+        ),
+    ]
+    for name, target in (("/dev/zero", "/dev/zero"), ("/dev/null", "/dev/null")):
+        out.append(
+            cli_case(
+                c,
+                f"library {name}",
+                lambda w, t=target: [
+                    "run",
+                    "quickstart",
+                    "--library",
+                    t,
+                    "--no-rrd",
+                    "--json",
+                    str(w / "o.json"),
+                ],
+                key="--library",
+            )
+        )
     if boolean:
         out.append(lib_case("boolean value 'yes'", ex(value=(boolean, "yes")), boolean))
     out.append(

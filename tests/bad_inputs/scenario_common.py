@@ -52,5 +52,10 @@ def cases() -> list[Case]:
         scenario_case(c, "kind=3", b, ("kind",), 3, "kind"),
         scenario_case(c, "kind missing", b, ("kind",), DELETE, "kind"),
         scenario_case(c, "unknown top-level key", b, ("colour",), "red", "colour"),
+        scenario_case(c, "learners a table", b, ("learners",), {"cs-id3": 1}, "learners"),
+        scenario_case(c, "params of a learner not run", b, ("params", "ibl", "k"), 1, "k"),
+        scenario_case(c, "window=true", b, ("window",), True, "window"),
+        scenario_case(c, "seed=inf", b, ("seed",), INF, "seed"),
+        scenario_case(c, "description a list", b, ("description",), ["a"], "description"),
     ]
     return out

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 from hero_sim.assets import scenario_file
 from tests.bad_inputs.case import (
     Case,
@@ -23,4 +26,15 @@ def cases() -> list[Case]:
         cli_case(c, "missing file", lambda w: ["run", str(w / "nope.toml")]),
         cli_case(c, "a directory", lambda w: ["run", str(w) + "/"]),
         cli_case(c, "unknown bundled name", lambda w: ["run", "tabel8"]),
+        text_case(c, "UTF-16 text", text.encode("utf-16")),
+        text_case(c, "a NUL byte", 'kind = "simple"\x00\n'),
+        text_case(c, "a table header cut short", '[features.Depth\nkind = "numeric"\n'),
+        text_case(c, "100000 nested arrays", "x = " + "[" * 100_000 + "]" * 100_000 + "\n"),
+        cli_case(c, "a FIFO", lambda w: ["run", _fifo(w)]),
+        cli_case(c, "/dev/zero", lambda w: ["run", "/dev/zero"]),
     ]
+
+
+def _fifo(w: Path) -> str:
+    os.mkfifo(w / "s.toml")
+    return str(w / "s.toml")

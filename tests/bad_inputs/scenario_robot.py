@@ -86,4 +86,32 @@ def cases() -> list[Case]:
                 obj[k] = v
         out.append(scenario_case(c, f"[[objects]] {name}", b, ("objects",), [obj], key))
     out.append(scenario_case(c, "objects not an array", b, ("objects",), 3, "objects"))
+    out += [
+        scenario_case(c, "orders=true", b, ("orders",), True, "orders"),
+        scenario_case(c, "noise a table", b, ("noise",), {"sonar": True}, "noise"),
+        scenario_case(c, "placement_yaw 'randm'", b, ("placement_yaw",), "randm", "placement_yaw"),
+        scenario_case(c, "placement_yaw []", b, ("placement_yaw",), [], "placement_yaw"),
+        scenario_case(
+            c, "start_orientations []", b, ("start_orientations",), [], "start_orientations"
+        ),
+        scenario_case(
+            c,
+            "[[objects]] size of two",
+            b,
+            ("objects",),
+            [{"name": "b", "shape": "box", "size": [2.0, 3.0]}],
+            "size",
+        ),
+        scenario_case(
+            c,
+            "[[objects]] material unknown",
+            b,
+            ("objects",),
+            [{**good, "material": "steel"}],
+            "material",
+        ),
+        scenario_case(
+            c, "[[objects]] wall too thick", b, ("objects",), [{**good, "wall": 1.5}], "wall"
+        ),
+    ]
     return out

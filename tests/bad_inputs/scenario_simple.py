@@ -49,4 +49,12 @@ def cases() -> list[Case]:
         scenario_case(c, "cycle a string", b, ("cycle",), "tennis-can", "cycle"),
         scenario_case(c, "no objects", b, ("objects",), {}, "objects", [(("order",), DELETE)]),
     ]
+    out += [
+        scenario_case(c, "cost=-inf", b, ("features", "Depth", "cost"), -INF, "cost"),
+        scenario_case(c, "cost a table", b, ("features", "Depth", "cost"), {"a": 1}, "cost"),
+        scenario_case(c, "feature name empty", b, ("features", ""), {"kind": "boolean", "cost": 1}),
+        scenario_case(c, "value a table", b, (*obj, "values", "Depth"), {"x": 1}, "Depth"),
+        scenario_case(c, "class empty", b, (*obj, "class"), "", "class"),
+        scenario_case(c, "order of 1001 objects", b, ("order",), ["tennis-can"] * 1001, "order"),
+    ]
     return out

@@ -50,4 +50,11 @@ def cases() -> list[Case]:
             c, "grid work estimate", g, ("runs",), 50_000, "runs", [(("max_objects",), 100_000)]
         ),
     ]
+    out += [
+        scenario_case(c, "costs.A a list", b, ("costs", "A"), [1], "A"),
+        scenario_case(c, "concept 'not'", b, ("concept",), "not", "concept"),
+        scenario_case(c, "concept '()'", b, ("concept",), "()", "concept"),
+        scenario_case(c, "concept a list", b, ("concept",), ["A", "B"], "concept"),
+        scenario_case(c, "runs=true", b, ("runs",), True, "runs"),
+    ]
     return out

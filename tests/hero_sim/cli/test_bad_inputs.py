@@ -27,7 +27,7 @@ CASES = bad_inputs.all_cases()
 
 def test_the_catalogue_covers_every_category_of_the_issue():
     categories = {c.category for c in CASES}
-    assert {"library", "flag", "output", "resume"} <= categories
+    assert {"library", "flag", "output", "resume", "plot"} <= categories
     assert {c for c in categories if c.startswith("scenario:")} >= {
         "scenario:simple",
         "scenario:synthetic",
@@ -35,7 +35,7 @@ def test_the_catalogue_covers_every_category_of_the_issue():
         "scenario:common",
         "scenario:file",
     }
-    assert sum(c.expect == "error" for c in CASES) >= 189
+    assert sum(c.expect == "error" for c in CASES) >= 450
 
 
 @pytest.mark.parametrize("case", CASES, ids=[f"{c.category}:{c.name}" for c in CASES])
