@@ -10,7 +10,10 @@ pytestmark = pytest.mark.physics  # MuJoCo simulations
 
 
 def run(capsys, *argv):
-    rc = cli.main(["sense", *argv])
+    try:
+        rc = cli.main(["sense", *argv])
+    except SystemExit as exc:  # argparse's own refusal of a flag's value
+        rc = exc.code
     out = capsys.readouterr()
     return rc, out.out, out.err
 

@@ -159,4 +159,6 @@ def test_grasp_matrix_trials_report_rates_and_attempts(tmp_path):
     again = tmp_path / "t2.json"
     assert cli.main([*args[:-1], str(again)]) == 0
     assert json.loads(again.read_text()) == doc
-    assert cli.main(["grasp-matrix", "--objects", "closed-box-2x2x2", "--trials", "-1"]) == 2
+    with pytest.raises(SystemExit) as refused:  # the parser refuses a negative count
+        cli.main(["grasp-matrix", "--objects", "closed-box-2x2x2", "--trials", "-1"])
+    assert refused.value.code == 2
