@@ -11,6 +11,17 @@ cost; then the means per cell against the optimum.
 
 Usage: ``python tools/synthetic_tree_costs.py SCENARIO [--learner NAME] [--cells 0/4 2/2]``
 (SCENARIO a bundled name or a .toml path; every learner of the scenario by default).
+
+``--dnf`` instead runs the 20 random DNF concepts of :mod:`cslearn.domains.dnf` (seeds
+1000-1019; ``--concepts`` for others): each learner ``--runs`` times per concept, run r's
+objects from ``default_rng([seed, concept seed, r, 1])`` (``--seed``, default 0), window
+100, at most 3000 objects, on ``--workers`` processes (the same rows for any number).
+Per learner it prints the ratio of the converged tree's exact expected cost to the
+concept's exact optimum: the median and the worst over concepts of each concept's mean
+ratio, and the worst run. A tree that errs is not comparable to the optimum (a wrong tree
+can be cheap): its rows say so and its ratio is not counted. For ``cs-opt`` a run "holds
+its bound" when every decision was searched exactly (no fallback to the lookahead); its
+summary is over those runs.
 """
 
 from __future__ import annotations
@@ -20,11 +31,14 @@ import itertools
 import json
 import sys
 import time
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
+from cslearn.domains.dnf import SEEDS, draw_concept
 from cslearn.domains.synthetic import SyntheticDomain, grid_domain, parse_concept
 from cslearn.features import Feature, Kind
+from cslearn.learners import make_learner
 from cslearn.runs import run_sequence
 from hero_sim.scenarios.registry import load_scenario
 from hero_sim.scenarios.table_common import make_learner_for
@@ -51,12 +65,92 @@ def exact(node, costs, concept, known=None) -> tuple[float, float]:
     return cost, err
 
 
+DNF_LEARNERS = ["cs-id3", "cs-id3-la", "eg2", "idx", "cs-opt"]
+
+
+def dnf_run(job: tuple[int, str, int, int]) -> dict:
+    """One run of one learner on one DNF concept: the converged tree's exact cost."""
+    concept_seed, name, r, seed = job
+    drawn = draw_concept(concept_seed)
+    domain, concept = drawn.domain(), drawn.concept()
+    objects = np.random.default_rng([seed, concept_seed, r, 1])
+    learner = make_learner(name, domain.features)
+    t = time.process_time()
+    res = run_sequence(learner, lambda i: domain.probe(objects), window=100, max_objects=3000)
+    cost, err = exact(learner.tree(), {f.name: f.cost for f in domain.features}, concept)
+    optimum = drawn.optimum()
+    decisions = getattr(learner, "decisions", None)
+    return dict(
+        concept=concept_seed,
+        learner=name,
+        run=r,
+        converged=res.converged,
+        objects=len(res.records),
+        errors=res.total_errors,
+        tree_cost=cost,
+        tree_error=err,
+        optimal=optimum,
+        ratio=cost / optimum,
+        bound_held=None if decisions is None else decisions.get("fallback", 0) == 0,
+        decisions=decisions,
+        cpu_s=round(time.process_time() - t, 1),
+    )
+
+
+def dnf_summary(rows: list[dict], learners: list[str]) -> list[str]:
+    """Per learner: median and worst over concepts of the mean ratio (error-free,
+    converged runs; cs-opt: runs that held their bound), and the worst run."""
+    lines = []
+    for name in learners:
+        mine = [x for x in rows if x["learner"] == name]
+        ok = [x for x in mine if x["converged"] and x["tree_error"] == 0.0]
+        if name == "cs-opt":
+            ok = [x for x in ok if x["bound_held"]]
+        per = {}
+        for x in ok:
+            per.setdefault(x["concept"], []).append(x["ratio"])
+        means = [float(np.mean(v)) for v in per.values()]
+        if not means:
+            lines.append(f"{name}: no comparable run")
+            continue
+        lines.append(
+            f"{name}: runs {len(ok)}/{len(mine)} comparable over {len(per)} concepts; "
+            f"ratio to optimum median {np.median(means):.3f} worst concept {max(means):.3f} "
+            f"worst run {max(x['ratio'] for x in ok):.3f}; "
+            f"erring trees {sum(x['tree_error'] > 0 for x in mine)}, "
+            f"not converged {sum(not x['converged'] for x in mine)}"
+        )
+    return lines
+
+
+def dnf_main(args) -> int:
+    learners = args.learner or DNF_LEARNERS
+    jobs = [(c, n, r, args.seed) for c in args.concepts for n in learners for r in range(args.runs)]
+    rows = []
+    with ProcessPoolExecutor(max_workers=args.workers) as pool:
+        for row in pool.map(dnf_run, jobs):
+            rows.append(row)
+            print(json.dumps(row), flush=True)
+    for line in dnf_summary(rows, learners):
+        print("SUMMARY " + line, flush=True)
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("scenario")
+    ap.add_argument("scenario", nargs="?")
+    ap.add_argument("--dnf", action="store_true", help="the random DNF concepts instead")
+    ap.add_argument("--concepts", type=int, nargs="+", default=list(SEEDS))
+    ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--learner", action="append", help="only this learner (repeatable)")
     ap.add_argument("--cells", nargs="+", help="grid cells as IRRELEVANT/CONDITION")
     args = ap.parse_args(argv)
+    if args.dnf:
+        return dnf_main(args)
+    if args.scenario is None:
+        ap.error("give a SCENARIO, or --dnf")
     sc = load_scenario(args.scenario)
     concept = parse_concept(sc.concept)
     learners = args.learner or list(sc.learners)

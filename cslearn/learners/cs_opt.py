@@ -15,12 +15,15 @@ C_P(F) the cost of F after the tests P above (0 for a feature of a group on P; t
 probe's ``cost_after`` prices moves, :class:`~cslearn.lookahead.PathCosts`). S is a leaf
 when its class entropy is 0, when its minority classes weigh at most
 :data:`~cslearn.lookahead.NOISE` of it (rules the tree has outgrown), or when no
-candidate's gain is significant over it (:meth:`~cslearn.lookahead.Lookahead.significant`:
-the G test at 5 %); then L(S) = 0. With ``error_cost = E``, L(S) = E x (S's minority
-weight) and every node may also stop: V(S) = min(L(S), the best split) -- the total cost
-of Turney's and Ling et al.'s protocols. The candidates at a node are the features
-significant there, so the tree is exact over them (a feature of no significant gain at a
-node, a parity's half, is not tried).
+candidate has I > 0 there; then L(S) = 0. With ``error_cost = E``, L(S) = E x (S's
+minority weight) and every node may also stop: V(S) = min(L(S), the best split) -- the
+total cost of Turney's and Ling et al.'s protocols. The candidates at a node are the
+features whose gain is significant there (:meth:`~cslearn.lookahead.Lookahead.significant`:
+the G test at 5 %), so the tree is exact over them (a feature of no significant gain at a
+node, a parity's half, is not tried); an impure node with none (too few rules to tell)
+is valued at its entropy priced at the cheapest cost per bit
+(:meth:`~cslearn.lookahead.Lookahead.horizon`), never at 0: a free stop there would make
+a test that leads to thin nodes look cheap.
 
 Search: depth-first, the candidates of a node in order of I^2/C, each child's value
 memoised under its path (the set of (feature, value) tests, with the last test when
@@ -102,9 +105,13 @@ class OptimalSearch:
     ) -> float:
         """V(S) of the rules ``idx`` (weights ``w``) after ``trail``. When V(S) is at
         least ``bound`` the search may stop and return ``bound`` (the caller prunes)."""
-        significant = Lookahead.significant(g, float(w.sum()))
-        if h <= 0.0 or minority <= NOISE or not significant.any():
+        if h <= 0.0 or minority <= NOISE or not (g > GAIN_EPS).any():
             return self._leaf_cost(minority)
+        significant = Lookahead.significant(g, float(w.sum()))
+        if not significant.any():  # too few rules to tell: the entropy priced, not 0
+            c = costs.at(tuple(col for col, _ in trail))[cand]
+            horizon = Lookahead.horizon(h, g, c)
+            return horizon if self.error_cost is None else min(horizon, self._leaf_cost(minority))
         key = self._key(trail, costs)
         hit = self._memo.get(key)
         if hit is not None:
