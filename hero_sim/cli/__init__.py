@@ -41,6 +41,11 @@ COMMANDS: dict[str, tuple[str, Callable[[argparse.ArgumentParser], None], str]] 
         parsers.add_plot_arguments,
         "draw the paper's figures from a result document (PNG and SVG)",
     ),
+    "export-dataset": (
+        "hero_sim.cli.export_dataset",
+        parsers.add_export_dataset_arguments,
+        "record complete robot descriptions and their costs as a dataset (CSV + JSON)",
+    ),
     "model-path": (
         "hero_sim.cli.model_path",
         parsers.add_model_path_arguments,

@@ -227,5 +227,12 @@ def add_plot_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def add_export_dataset_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("scenario", nargs="?", default="table8", help="a robot scenario (table8)")
+    parser.add_argument("--out", required=True, metavar="STEM", help="writes STEM.csv, STEM.json")
+    parser.add_argument("--workers", type=positive, default=None, help="parallel objects (cores)")
+    parser.add_argument("--quiet", action="store_true", help="no progress display")
+
+
 def add_model_path_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--robot", action="store_true", help="the robot alone (robot.xml)")

@@ -42,6 +42,7 @@ SUITE: dict[str, str] = {
     "simple": "hero_sim.scenarios.simple",
     "synthetic": "hero_sim.scenarios.synthetic",
     "robot": "hero_sim.scenarios.robot",
+    "benchmark": "hero_sim.scenarios.benchmark",
 }
 # Kinds registered at run time as objects (tests, plug-ins): kind -> its parser and runner.
 _REGISTERED: dict[str, ScenarioKind] = {}
