@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -38,13 +39,13 @@ class Outcome:
     correct: bool
 
 
-def train(learner: Learner, probes: Sequence[Probe]) -> int:
+def train(learner: Learner[Any, Any], probes: Sequence[Probe]) -> int:
     """Run the training objects through the Table 1 loop; returns the errors made."""
     return sum(run_object(learner, p, index=i + 1).error for i, p in enumerate(probes))
 
 
 def classify_all(
-    tree: Node, learner: Learner, probes: Sequence[Probe], fallback: str = "unknown"
+    tree: Node, learner: Learner[Any, Any], probes: Sequence[Probe], fallback: str = "unknown"
 ) -> list[Outcome]:
     """Classify each test object with ``tree`` (over the learner's library)."""
     out = []

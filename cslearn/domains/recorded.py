@@ -39,6 +39,7 @@ import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -168,7 +169,7 @@ class RecordedDomain:
             raise LibraryFileError(f"{stem}: malformed dataset ({exc!r})") from None
 
     @classmethod
-    def _from(cls, model: dict, rows: list[list[str]]) -> RecordedDomain:
+    def _from(cls, model: dict[str, Any], rows: list[list[str]]) -> RecordedDomain:
         features = [
             Feature(
                 name=d["name"],

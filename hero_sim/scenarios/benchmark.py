@@ -38,8 +38,9 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -48,6 +49,7 @@ import numpy as np
 from cslearn.domains.dnf import SEEDS, draw_concept
 from cslearn.domains.recorded import RecordedDomain
 from cslearn.domains.synthetic import COST_CONDITIONS, PAPER_CONCEPT, grid_domain, parse_concept
+from cslearn.features import Feature
 from cslearn.learners import LEARNERS, make_learner
 from cslearn.protocol import (
     all_tests_cost,
@@ -178,6 +180,8 @@ class Problem:
 
     def __init__(self, sc: BenchmarkScenario, domain: str, numbers: tuple[int, ...], run: int):
         self.keys = [sc.seed, *numbers, run]
+        self.features: list[Feature]
+        self._draw: Callable[[np.random.Generator], Any]
         if domain == "grid":
             concept = parse_concept(PAPER_CONCEPT)
             d = grid_domain(concept, numbers[0], numbers[1], np.random.default_rng([*self.keys, 0]))
@@ -187,9 +191,8 @@ class Problem:
             self.features, self._draw = d.features, d.probe
         else:
             rd = RecordedDomain.load(sc.dataset)
-            start = sc.robot_start or None
             self.features = rd.features
-            self._draw = lambda rng: rd.draw(rng, start)
+            self._draw = partial(rd.draw, start=sc.robot_start or None)
 
     def objects(self, which: int, n: int) -> list[Any]:
         rng = np.random.default_rng([*self.keys, which])
@@ -266,7 +269,7 @@ def summarise(sc: BenchmarkScenario, learners: Sequence[str], rows: list[dict]) 
             cells = {}
             for k in sc.error_factors:
                 f = f"{k:g}"
-                by_run = {}
+                by_run: dict[int, list[dict[str, float]]] = {}
                 for x in mine:
                     by_run.setdefault(x["run"], []).append(x["factors"][f])
                 norm = [float(np.mean([c["normalised"] for c in v])) for v in by_run.values()]

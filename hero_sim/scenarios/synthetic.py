@@ -355,9 +355,7 @@ def _grid_here(
                     "irrelevant": irr,
                     "cost_condition": cond,
                     "optimal_cost": optimal,
-                    "learners": {
-                        n: res.learner_block(runs[n], with_trace=False) for n in learners
-                    },
+                    "learners": {n: res.learner_block(runs[n], with_trace=False) for n in learners},
                 }
             )
     return res.document(

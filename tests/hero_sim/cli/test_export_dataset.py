@@ -51,7 +51,7 @@ def test_a_learner_decides_the_same_on_the_exported_domain(tmp_path):
         examples.append(Example({k: v for k, v in o.values.items() if v is not None}, label))
     checked = 0
     for name in ("cs-id3", "eg2", "cs-opt"):
-        learner = make_learner(name, back.features, identify="distance", fallback="nearest")
+        learner = make_learner(name, back.features, identification="distance", fallback="nearest")
         for e in examples:
             learner.library.add(e)
         tree = learner.tree()
