@@ -29,6 +29,9 @@ distance, nearest fallback (the robot's CS-ID3). Reported: milliseconds per *dec
 (one uncached search; mean and max over every search the objects caused; wall clock, and
 CPU time of the process) and per object.
 Target: at most 50 ms per decision at 10^3 examples x 72 features with K = 2.
+``--cs-opt`` times ``cs-opt``'s exact search the same way (a decision past its work bound
+includes the lookahead it falls back to). Target: at most 100 ms per decision at 10^3
+examples.
 
 Usage: ``python tools/bench_learners.py [--sizes 100 1000 10000 100000] [--objects 20]``
 """
@@ -45,8 +48,9 @@ import numpy as np
 from cslearn.features import Feature, Kind
 from cslearn.framework import run_object
 from cslearn.learners import make_learner
+from cslearn.learners.cs_opt import OptimalSearch
 from cslearn.library import Example
-from cslearn.lookahead import Lookahead
+from cslearn.lookahead import Lookahead as LookaheadSearch
 from cslearn.measures import get_measure
 from cslearn.probe import TableProbe
 from cslearn.tree import build_tree, count_nodes
@@ -180,14 +184,15 @@ class MovingProbe(TimedProbe):
         return m
 
 
-def lookahead_ms(n, k, objects, rng, warmup=5) -> tuple:
+def lookahead_ms(n, k, objects, rng, warmup=5, name="cs-id3", search=None) -> tuple:
     """(mean ms per search, max ms per search, ms per object, searches, mean CPU ms per
-    search, max CPU ms per search) at n examples (wall clock but for the last two)."""
+    search, max CPU ms per search) at n examples (wall clock but for the last two).
+    ``name="cs-opt"`` times cs-opt's exact search instead (``search`` its class)."""
     feats = robot_like_features()
     x, y = make_data(n, feats, rng)
-    learner = make_learner(
-        "cs-id3", feats, lookahead=k, identification="distance", fallback="nearest"
-    )
+    params = {"lookahead": k} if name == "cs-id3" else {}
+    learner = make_learner(name, feats, identification="distance", fallback="nearest", **params)
+    Lookahead = search or LookaheadSearch
     # partial examples as the robot saves them: whole procedures known or not
     mask = np.repeat(rng.random((n, 24)) < 0.5, 3, axis=1)
     for i in range(n):
@@ -242,6 +247,9 @@ def main(argv=None) -> int:
         "--lookahead-sizes", type=int, nargs="+", default=[1000], help="library sizes for it"
     )
     ap.add_argument("--only-lookahead", action="store_true", help="skip the other timings")
+    ap.add_argument(
+        "--cs-opt", action="store_true", help="also time cs-opt's exact search per decision"
+    )
     args = ap.parse_args(argv)
     if args.lookahead:
         print(
@@ -258,6 +266,17 @@ def main(argv=None) -> int:
                 f"{count:>10} {cpu:>12.1f} {cpu_top:>8.1f}",
                 flush=True,
             )
+        if args.cs_opt:
+            for n in args.lookahead_sizes:
+                rng = np.random.default_rng([args.seed, n, 7])
+                mean, top, per_obj, count, cpu, cpu_top = lookahead_ms(
+                    n, 0, args.objects, rng, name="cs-opt", search=OptimalSearch
+                )
+                print(
+                    f"{n:>9} {'cs-opt':>9} {mean:>12.1f} {top:>8.1f} {per_obj:>10.1f} "
+                    f"{count:>10} {cpu:>12.1f} {cpu_top:>8.1f}",
+                    flush=True,
+                )
         if args.only_lookahead:
             return 0
     feats = make_features()

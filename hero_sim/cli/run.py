@@ -50,6 +50,8 @@ def planned_runs(scenario, learners) -> int:
         return max(len(learners) * scenario.orders * n, objects)
     if getattr(scenario, "is_grid", False):
         return len(scenario.irrelevant) * len(scenario.cost_conditions)
+    if scenario.kind == "benchmark":
+        return scenario.planned_runs(learners)
     return 1
 
 
@@ -133,7 +135,9 @@ def run_options(args: argparse.Namespace, scenario) -> tuple[RunOptions, str | N
         else str(DEFAULT_RUNS_DIR / f"{scenario.name}-{seed}.json")
     )
     stream = None
-    if scenario.kind == "robot" or (getattr(scenario, "is_grid", False) and sweep.workers != 1):
+    if scenario.kind in ("robot", "benchmark") or (
+        getattr(scenario, "is_grid", False) and sweep.workers != 1
+    ):
         stream = str(jsonl_path_for(stream_base))
     if stream is not None and not args.resume:
         check_replaceable(Path(stream))  # a fresh sweep replaces only a stream of its own

@@ -89,6 +89,10 @@ class BenchmarkScenario(Common):
     robot_start: str = ""
     error_cost_learners: tuple[str, ...] = ("icet", "mincost", "cs-opt")
 
+    def planned_runs(self, learners: Sequence[str]) -> int:
+        """The sweep's runs: one per problem, learner and seed."""
+        return len(self.problems()) * len(learners) * self.runs
+
     def problems(self) -> list[tuple[str, tuple[int, ...]]]:
         """(domain, key numbers) of every problem, in document order."""
         out: list[tuple[str, tuple[int, ...]]] = []
