@@ -110,6 +110,12 @@ def check_document(doc: Mapping[str, Any], path: str) -> None:
     where = _Where(path)
     if "scenario" in doc and not isinstance(doc["scenario"], str):
         where.fail("scenario", "must be a string")
+    if doc.get("kind") == "benchmark":
+        if not isinstance(doc.get("benchmark"), dict) or not isinstance(
+            doc.get("error_factors"), list
+        ):
+            where.fail("benchmark", "must be the benchmark's domains (and error_factors a list)")
+        return
     cells = doc.get("cells")
     if cells is not None:
         if not isinstance(cells, list):

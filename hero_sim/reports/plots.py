@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from hero_sim.errors import CSHeroError, OutputError
+from hero_sim.reports.benchmark_plots import plot_benchmark
 
 INSTALL_HINT = 'matplotlib is needed for plots: pip install "cs-hero[plots]"'
 FIG2_CELL = (4, 3)  # (irrelevant, cost condition) of figures 2 and 3
@@ -228,6 +229,8 @@ def plot_document(doc: Mapping[str, Any], out: str | Path) -> dict[str, dict]:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise OutputError(f"--out {out}: cannot create the folder: {exc.strerror or exc}") from None
+    if doc.get("kind") == "benchmark" and doc.get("benchmark"):
+        return plot_benchmark(doc, out)
     cells = doc.get("cells") or []
     learners = doc.get("learners") or {}
     if cells:

@@ -76,3 +76,12 @@ def test_bundled_benchmark_parses():
     sc = load_scenario("benchmark")
     assert sc.error_factors == (10.0, 50.0, 100.0, 500.0, 1000.0, 5000.0, 10000.0)
     assert len(sc.problems()) == 4 + 20 + 1
+
+
+def test_pareto_front_by_hand():
+    from hero_sim.reports.benchmark_plots import pareto
+
+    # (test cost, error rate): (1, 0.5) and (3, 0.1) are on the front; (2, 0.6) is beaten
+    # by (1, 0.5) on both; (4, 0.1) by (3, 0.1) on cost.
+    points = [(2.0, 0.6, "a"), (1.0, 0.5, "b"), (3.0, 0.1, "c"), (4.0, 0.1, "d")]
+    assert pareto(points) == [(1.0, 0.5, "b"), (3.0, 0.1, "c")]
