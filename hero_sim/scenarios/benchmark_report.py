@@ -7,7 +7,7 @@ from typing import Any
 
 DOMAIN_TITLES = {
     "grid": "(a) the paper's synthetic grid",
-    "dnf": "(b) the 20 random DNF concepts",
+    "dnf": "(b) random DNF concepts (cslearn.domains.dnf)",
     "robot": "(c) the robot domain (recorded descriptions)",
 }
 BASELINES = ("id3", "cs-id3")

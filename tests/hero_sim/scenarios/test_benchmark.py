@@ -50,7 +50,7 @@ def test_same_document_in_process_and_on_a_pool(tmp_path):
     # mincost is given each error cost: a run per factor, each with its own tree
     runs = [r for r in doc["runs"] if r["learner"] == "mincost"]
     assert len(runs) == 2 * 2 and all(set(r["factors"]) == {"10", "1000"} for r in runs)
-    assert "(b) the 20 random DNF concepts" in one.text
+    assert "(b) random DNF concepts" in one.text
 
 
 @pytest.mark.parametrize(
