@@ -10,7 +10,8 @@ import math
 import mujoco
 import numpy as np
 
-from .contacts import contacts_for
+from .contacts import Look, contacts_for
+from .crush import WallLoad
 from .plan import GraspPlan
 
 BLOCK_N = 4.0  # contact force on the moving hand that means it is blocked (N)
@@ -70,6 +71,12 @@ class GraspRun:
         self.m, self.d = world.model, world.data
         self.robot = world.robot
         self.contacts = contacts_for(world)
+        self.contacts.touched = False
+        # Until the fingers close, every physics step is checked for a touch of the
+        # object (a push may last a single 2 ms step); from the closing on, every update
+        # samples the fingers' load on the wall (WallLoad), for the crush model.
+        self.watch_touch = True
+        self.wall: WallLoad | None = None
         self.steps = 0
         self.updates = 0
         self._ik_point = self._cmd_point = None  # the goal last solved and commanded
@@ -97,7 +104,15 @@ class GraspRun:
                     q = self._ik_q
                     robot.command_arm([q[0] + extra, *q[1:]])
                     self._cmd_point, self._cmd_extra = point, extra
-            mj_step(m, d, CONTROL_STEPS)
+            if self.watch_touch:
+                note = self.contacts.note_touch
+                for _ in range(CONTROL_STEPS):
+                    mj_step(m, d, 1)
+                    note(d)
+            else:
+                mj_step(m, d, CONTROL_STEPS)
+            if self.wall is not None:
+                self.wall.add(self.contacts.finger_loads(m, d))
             self.updates += 1
             if on_frame is not None and self.updates % FRAME_UPDATES == 0:
                 on_frame(d)
@@ -120,7 +135,6 @@ class GraspRun:
         ``pushed`` afterwards).
         """
         n = self.updates_for(seconds)
-        self.contacts.touched = False
         self.pushed = False
         along = segment(a, b)
         for k in range(1, n + 1):
@@ -168,11 +182,17 @@ class GraspRun:
             return True
         return abs(float(self.d.actuator_force[act])) >= limit * (1.0 - 1e-6)
 
-    def look(self):
-        """(left finger, right finger, robot touches object, left sensor, right sensor)."""
-        left, right, robot, depth, sl, sr = self.contacts.read(self.d)
+    def look(self) -> Look:
+        """What the contacts say now (and the deepest contact so far, :attr:`depth`)."""
+        seen, depth = self.contacts.read(self.d)
         self.depth = max(self.depth, depth)
-        return left, right, robot, sl, sr
+        return seen
+
+    def start_closing(self) -> None:
+        """The fingers start closing: stop watching for touches at every physics step,
+        start sampling the fingers' load on the wall at every update."""
+        self.watch_touch = False
+        self.wall = WallLoad(self.m.opt.timestep * CONTROL_STEPS)
 
     def squeeze(self) -> tuple[float, float]:
         """Each finger's normal force on the object now (N); tracks the largest."""
@@ -198,6 +218,19 @@ class GraspRun:
         """Where ``point`` (fixed to the object as it lay at rest) is now."""
         r0, r1 = _quat_mat(self.rest[3:7]), _quat_mat(self.obj_pose[3:7])
         return self.obj_pose[:3] + r1 @ (r0.T @ (np.asarray(point) - self.rest[:3]))
+
+    def centre_error(self) -> float:
+        """The pinch site's horizontal offset (m) across the approach from the object's
+        true centre (the centre of its collision geoms' bounding box), now."""
+        d, geoms = self.d, self.contacts.object_geoms
+        rot = d.geom_xmat[geoms].reshape(-1, 3, 3)
+        aabb = self.m.geom_aabb[geoms]
+        centre = d.geom_xpos[geoms] + np.einsum("nij,nj->ni", rot, aabb[:, :3])
+        half = np.einsum("nij,nj->ni", np.abs(rot), aabb[:, 3:])
+        mid = 0.5 * ((centre - half).min(axis=0) + (centre + half).max(axis=0))
+        heading = self.plan.heading
+        lateral = np.array([-math.sin(heading), math.cos(heading)])
+        return abs(float((d.site_xpos[self.robot.pinch_site][:2] - mid[:2]) @ lateral))
 
     def in_hand(self) -> tuple[np.ndarray, np.ndarray]:
         """The object's position and rotation in the hand frame."""

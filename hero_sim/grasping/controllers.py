@@ -4,9 +4,10 @@ Every procedure runs the same script with different hand poses:
 
 1. **sense** -- the object's centre, major axis and near faces come from overhead vision
    (a :class:`~hero_sim.senses.vision.Sighting`). The wrist sonar, looking down from
-   above (``mj_ray`` against the object meshes and the floor, geom groups 0 and 1), then
-   re-finds the object relative to the robot -- a scan across the approach line and one
-   along it (:func:`centre_on_object`), which takes out the base's localisation error --
+   above -- the beam, noise and arm jitter of the Table 4 procedures, from where the
+   arm really puts it (:mod:`hero_sim.grasping.scans`) -- then re-finds the object
+   relative to the robot, a scan across the approach line and one along it
+   (:func:`centre_on_object`), which takes out most of the base's localisation error,
    and reads its height profile along the line. No catalog dimension is read.
 2. **approach pose** -- the base stands on the approach line (object-frame angle
    ``theta``) facing the object, with the pinch site 6 in from the near face, and is
@@ -26,20 +27,22 @@ Every procedure runs the same script with different hand poses:
 
 Judging is the referee's, on the physical state (causes in the order they are checked):
 
-* ``pushed`` -- before the fingers close, the hand touched the object and it moved more
-  than 10 mm or tilted more than 5 deg from where it lay (watched at every controller
-  update of the approach: the attempt ends as soon as that happens);
+* ``pushed`` -- before the fingers close, the hand touched the object (checked after
+  every physics step) and it moved more than 10 mm or tilted more than 5 deg from where
+  it lay (the approach ends as soon as that happens);
 * ``jam`` -- the hand stopped more than :data:`JAM_MM` short of its grasp pose measured
   against the object (the target moves with the object), touching it;
-* ``crushed`` -- a finger's measured normal force on the object exceeded the material's
-  crush force (a rule on top of rigid contact; :data:`hero_sim.world.catalog.MATERIALS`);
+* ``crushed`` -- a finger's sustained load on the wall (squeeze plus friction) exceeded
+  the wall's yield force, from its material and thickness (a rule on top of rigid
+  contact, :mod:`hero_sim.grasping.crush`);
 * ``missed``, ``roll-away``, ``knock-over`` -- after closing, no finger touches the object
   (it stayed, rolled more than 30 mm, or tipped more than 30 deg);
-* ``overload`` -- the object is in the fingers but the hand could not rise 2 in: the arm's
-  torque limits cannot hold it;
-* ``slip`` -- otherwise not held: success needs the object at least 2 in above its rest
-  height, touching both fingers (anywhere on a finger), for 2 s of carrying, drifting
-  less than 10 mm and 10 deg relative to the hand.
+* ``overload`` -- the object is in the fingers but still on the floor, and the hand could
+  not rise 2 in: the arm's torque limits cannot lift it;
+* ``slip`` -- otherwise not held. Success is holding: for the 2 s of carrying the object
+  is off the floor (touches nothing but the robot), touched by both fingers (anywhere on
+  a finger) and moves with the hand (drift under 10 mm and 10 deg relative to it). How
+  high it rose and how it tilts do not matter: heavy loads sag, rims hang.
 
 A settle (before the approach, after it) ends early once every joint, the object's
 too, moves slower than :data:`STILL_SPEED`. The carry is always the full :data:`HOLD_S`.
@@ -77,11 +80,12 @@ import numpy as np
 from cslearn.errors import UnknownNameError
 
 from .attempt import GraspRun
+from .crush import yield_force
 from .noise import ExecutionError, GraspNoise, draw_error
 from .outcome import CAUSES, GraspOutcome
 from .phases import Verdicts, approach, carry, close, judge, lift
 from .plan import STANDOFF, GraspPlan, plan_grasp
-from .scans import centre_on_object, look_height, sonar_profile
+from .scans import centre_on_object, look_height, scanner_for, sonar_profile
 from .table5 import GRIP_MAX_N, PROCEDURES, GraspProcedure
 
 __all__ = ["CAUSES", "GraspOutcome", "get_procedure", "run_grasp"]
@@ -106,11 +110,6 @@ def _real_base(believed, error: ExecutionError) -> tuple[float, float, float]:
     return (bx + dx, by + dy, byaw + dyaw)
 
 
-def _crush_n(world) -> float:
-    obj = getattr(world, "obj", None)
-    return obj.surface.crush_n if obj is not None else math.inf
-
-
 def prepare(
     world, proc: GraspProcedure, theta_deg: float, sighting, err: ExecutionError, grip: float
 ) -> tuple[GraspPlan, tuple[float, float, float]]:
@@ -127,9 +126,10 @@ def prepare(
     u = sighting.direction(theta_deg)
     start_xy = np.asarray(sighting.center) + (sighting.near_face(theta_deg) + STANDOFF) * u
     pivot = robot.stand_facing(start_xy, math.atan2(-u[1], -u[0]), reach)[:2]
-    height = look_height(world, sighting, theta_deg, err, pivot)
-    view, _ = centre_on_object(world, sighting, theta_deg, err, pivot, height)
-    profile = sonar_profile(world, view, theta_deg, err, pivot, height=height)
+    scanner = scanner_for(world, sighting, theta_deg, err, pivot)
+    height = look_height(scanner, sighting, theta_deg)
+    view, _ = centre_on_object(scanner, sighting, theta_deg, height)
+    profile = sonar_profile(scanner, view, theta_deg, height)
     plan = plan_grasp(proc, view, profile, theta_deg)
     believed = robot.stand_facing(plan.start, plan.heading, reach)
     robot.set_base_pose(*_real_base(believed, err))
@@ -200,15 +200,15 @@ def run_grasp(
     err = error if error is not None else draw_error(noise, rng)
     plan, believed = prepare(world, proc, theta_deg, sighting, err, grip)
     run = GraspRun(world, plan, on_frame, believed=believed, offsets=err.joints)
-    verdicts = Verdicts(run, proc.name, theta_deg, grip)
-    crush = _crush_n(world)
+    wall_yield = yield_force(getattr(world, "obj", None), err.wall_strength)
+    verdicts = Verdicts(run, proc.name, theta_deg, grip, wall_yield)
     ended = approach(run, verdicts)
     if ended is not None:
         return ended
-    ended, force = close(run, verdicts, crush)
+    ended, force = close(run, verdicts)
     if ended is not None:
         return ended
     ended, top = lift(run, verdicts, force)
     if ended is not None:
         return ended
-    return judge(run, verdicts, crush, carry(run, top), force)
+    return judge(run, verdicts, carry(run, top), force)

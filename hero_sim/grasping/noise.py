@@ -10,7 +10,8 @@ perturbed starting state).
 
 Draw order (fixed, so results do not change when a caller adds draws of its own after):
 placement x, y, yaw (only in :func:`perturbed_placement`); base x, y, yaw; one tracking
-offset per arm joint (only in :func:`draw_error`).
+offset per arm joint; the wall's strength factor; the seed of the wrist sonar's noise in
+the pre-grasp scans (only in :func:`draw_error`).
 """
 
 from __future__ import annotations
@@ -40,6 +41,11 @@ class GraspNoise:
             per axis (m); default 0.5 in.
         placement_yaw: how its yaw varies: a number is the standard deviation (degrees)
             of a normal offset from the nominal yaw; ``"random"`` is uniform over 360 deg.
+        wall_strength_sigma: spread (the sigma of its logarithm) of the object's wall
+            strength between attempts (:mod:`hero_sim.grasping.crush`); default 0.1.
+        sonar: the pre-grasp wrist-sonar scans carry the sonar's noise (the beam model's
+            edge jitter, range error, dropouts and the arm's positioning jitter,
+            :class:`hero_sim.senses.sonar.BeamModel`).
     """
 
     base_xy_sigma_m: float = in_to_m(0.25)
@@ -47,6 +53,8 @@ class GraspNoise:
     joint_sigma_rad: float = 0.002
     placement_xy_sigma_m: float = in_to_m(0.5)
     placement_yaw: float | str = 5.0
+    wall_strength_sigma: float = 0.1
+    sonar: bool = True
 
     def __post_init__(self):
         for name in (
@@ -54,6 +62,7 @@ class GraspNoise:
             "base_yaw_sigma_deg",
             "joint_sigma_rad",
             "placement_xy_sigma_m",
+            "wall_strength_sigma",
         ):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
@@ -69,7 +78,7 @@ class GraspNoise:
 
 
 #: No noise at all (an unperturbed attempt).
-NO_NOISE = GraspNoise(0.0, 0.0, 0.0, 0.0, 0.0)
+NO_NOISE = GraspNoise(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, False)
 
 
 @dataclass(frozen=True)
@@ -80,10 +89,15 @@ class ExecutionError:
         base: ``(dx, dy, dyaw)`` of the real base pose from the believed one (m, m, rad),
             in the world frame.
         joints: tracking offsets of the five arm joints (rad), added to every set point.
+        wall_strength: the factor on the object's wall yield force in this attempt.
+        sonar_seed: the seed of the pre-grasp scans' sonar noise; None: the ideal beam
+            (nominal cone, exact ranges, the arm exactly where commanded).
     """
 
     base: tuple[float, float, float] = (0.0, 0.0, 0.0)
     joints: tuple[float, ...] = (0.0,) * N_ARM_JOINTS
+    wall_strength: float = 1.0
+    sonar_seed: int | None = None
 
     @property
     def is_zero(self) -> bool:
@@ -97,9 +111,13 @@ def draw_error(noise: GraspNoise | None, rng: np.random.Generator | None) -> Exe
     xy = rng.normal(0.0, 1.0, 2) * noise.base_xy_sigma_m
     yaw = math.radians(float(rng.normal(0.0, 1.0)) * noise.base_yaw_sigma_deg)
     joints = rng.normal(0.0, 1.0, N_ARM_JOINTS) * noise.joint_sigma_rad
+    strength = math.exp(float(rng.normal(0.0, 1.0)) * noise.wall_strength_sigma)
+    seed = int(rng.integers(0, 2**63)) if noise.sonar else None
     return ExecutionError(
         base=(float(xy[0]), float(xy[1]), float(yaw)),
         joints=tuple(float(v) for v in joints),
+        wall_strength=strength,
+        sonar_seed=seed,
     )
 
 

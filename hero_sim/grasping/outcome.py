@@ -36,6 +36,12 @@ class GraspOutcome:
             referee's view), ``(left, right)``.
         perceived: what the robot's own senses say: both touch sensors read contact at
             the end and the hand rose (its joints); compare with ``success``.
+        centre_error_mm: the true horizontal offset, across the approach, of the pinch
+            site (the gripper's centre line) from the object's centre when the fingers
+            start to close: what the wrist sonar's centring left.
+        wall_load_n: the largest sustained load of one finger on the object's wall
+            (normal plus friction force, low-passed; :mod:`hero_sim.grasping.crush`).
+        wall_yield_n: the load at which this attempt's wall gives.
     """
 
     success: bool
@@ -60,6 +66,9 @@ class GraspOutcome:
     pushed_deg: float = 0.0
     fingers: tuple[bool, bool] = (False, False)
     perceived: bool = False
+    centre_error_mm: float = 0.0
+    wall_load_n: float = 0.0
+    wall_yield_n: float = 0.0
 
 
 #: Every failure cause a grasp can report.

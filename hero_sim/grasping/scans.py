@@ -1,8 +1,25 @@
-"""The wrist sonar's scans before a grasp: the object's height profile along the approach
-line (:func:`sonar_profile`, from a first look at how high to scan from,
-:func:`look_height`) and its centre re-found across and along the line
-(:func:`centre_on_object`). Every scan is planned in the robot's believed frame and
-displaced by the base's localisation error; the arm really poses the sonar for each ping.
+"""The wrist sonar's scans before a grasp, with the sonar the sensing procedures use.
+
+Every ping is a :func:`hero_sim.senses.sonar.ping_many` cone of the beam model
+(:data:`hero_sim.senses.sonar.BEAM`: the 12 deg beam, its edge jitter, range error and
+dropouts) from where the arm really puts the sonar (:meth:`Robot.sonar_poses`, the arm's
+positioning jitter added to each commanded point, as in the Table 4 procedures), looking
+straight down. The scans are planned in the robot's believed frame; with a base
+localisation error the sonar really stands where the displaced robot puts it. There is no
+exact ray: an edge is found between a ping that hears the object and one that does not,
+blurred by the beam's footprint.
+
+1. :func:`look_height` -- a first look along the approach line from as high as the arm
+   lifts the sonar: how tall the object is, so the next scans run
+   :data:`SCAN_STANDOFF` above its top.
+2. :func:`centre_on_object` -- a line across the approach through vision's centre finds
+   the object's sides, a line along it its near and far ends; the middle of each pair is
+   the object's centre as the sonar sees it (the beam's footprint widens both ends alike),
+   and the robot moves its plan by the difference from vision's. That takes out the base's
+   localisation error, up to what the sonar can resolve.
+3. :func:`sonar_profile` -- the object's height along the approach line (for the pinch
+   grasps' rim and the top grasps' height), each return with its footprint radius so that
+   an edge can be put back where it is.
 """
 
 from __future__ import annotations
@@ -11,10 +28,19 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-import mujoco
 import numpy as np
 
+from hero_sim.senses import sonar
+from hero_sim.units import INCH
+
 from .noise import ExecutionError
+
+PROFILE_STEP = 0.0025  # m between pings along a scan line
+SCAN_STANDOFF = 6.0 * INCH  # m: the scans run this far above the object's top
+FLOOR_GATE = 0.3 * INCH  # m: a return this far above the floor is the object
+CENTRE_MARGIN = 0.05  # m beyond vision's silhouette that a scan looks
+LOOK_STEP = 0.0254  # m between the first look's pings
+_DOWN = np.array([0.0, 0.0, -1.0])
 
 
 @dataclass(frozen=True)
@@ -23,11 +49,15 @@ class Profile:
 
     Attributes:
         s: distance along the approach line from the object centre toward the robot (m).
-        z: height of the first return below the sonar at each ``s`` (m; 0 = floor).
+        z: height of the nearest return below the sonar at each ``s`` (m; 0 = floor or
+            no return).
+        footprint: the beam's footprint radius at each return's range (m; 0 for none):
+            a return at ``s`` may come from anywhere that far from it.
     """
 
     s: np.ndarray
     z: np.ndarray
+    footprint: np.ndarray
 
     @property
     def top(self) -> float:
@@ -38,98 +68,87 @@ class Profile:
         """``(height, s)`` of the top's front edge within ``window`` inside ``near``.
 
         The height is the highest return in that band; ``s`` the outermost point that
-        comes within 3 mm of it.
+        comes within 3 mm of it, brought back by the beam's footprint there (the beam
+        hears an edge before its axis is over it).
         """
-        band = (self.s >= near - window) & (self.s <= near + PROFILE_STEP)
+        reach = float(self.footprint.max()) + PROFILE_STEP
+        band = (self.s >= near - window) & (self.s <= near + reach)
         if not band.any():
             return 0.0, near
         height = float(self.z[band].max())
-        at_top = band & (self.z >= height - 0.003)
-        return height, float(self.s[at_top].max())
+        at_top = np.flatnonzero(band & (self.z >= height - 0.003))
+        outer = int(at_top[np.argmax(self.s[at_top])])
+        return height, float(self.s[outer] - self.footprint[outer])
 
 
-SONAR_GROUPS = np.array([1, 1, 0, 0, 0, 0], dtype=np.uint8)  # floor, room, object meshes
-PROFILE_STEP = 0.0025  # m between sonar returns along the line
-PROFILE_HEIGHT = 0.55  # m: the lowest profile height (above every catalog object)
-_DOWN = np.array([0.0, 0.0, -1.0])
+class DownScanner:
+    """The wrist sonar pinging straight down at believed-frame points, for one attempt.
 
-
-def sonar_profile(
-    world,
-    sighting,
-    theta_deg: float,
-    error: ExecutionError | None = None,
-    pivot=None,
-    offset: float = 0.0,
-    height: float | None = None,
-) -> Profile:
-    """Scan the wrist sonar along the approach line, looking down, and read the top.
-
-    The arm carries the sonar along the line from beyond the near face to beyond the far
-    face (as in a D-Scan), pinging straight down at each step with ``mj_ray`` against the
-    floor, room and object meshes (never the robot). The line is planned in the robot's
-    believed frame (``offset`` m to the left of vision's centre line); with a base
-    localisation ``error`` the rays really start where the displaced robot puts them
-    (turned about ``pivot``, the believed base position, and shifted). ``height`` is where
-    the sonar looks down from (default: :func:`look_height`).
+    Args:
+        world: the scene.
+        error: the attempt's :class:`~hero_sim.grasping.noise.ExecutionError`: the base's
+            localisation error displaces every pose, and its ``sonar_seed`` seeds the
+            sonar's noise (None: the ideal beam).
+        pivot: the believed base position the heading error turns about (None: each
+            point itself).
+        heading: the base heading (rad) while scanning (facing the object).
+        beam: the beam model.
     """
-    near, far = sighting.near_face(theta_deg), sighting.near_face(theta_deg + 180.0)
-    s = np.arange(-far - 0.01, near + 0.01, PROFILE_STEP)
-    if height is None:
-        height = look_height(world, sighting, theta_deg, error, pivot)
-    origins, beams, dists = _down_line(world, sighting, theta_deg, s, height, error, pivot, offset)
-    hit = dists >= 0
-    z = np.zeros_like(s)
-    z[hit] = origins[hit, 2] + beams[hit, 2] * dists[hit]
-    return Profile(s=s, z=np.maximum(z, 0.0))
 
+    def __init__(self, world, error, pivot, heading: float, beam=sonar.BEAM):
+        self.world, self.heading, self.beam = world, heading, beam
+        self.displace = _displacer(error, pivot)
+        seed = None if error is None else error.sonar_seed
+        self.rng = None if seed is None else np.random.default_rng(seed)
+        self.tan_half = math.tan(math.radians(beam.half_angle_deg))
 
-def look_height(world, sighting, theta_deg: float, error=None, pivot=None) -> float:
-    """A first look from as high as the arm lifts the sonar: the profile runs from
-    :data:`PROFILE_HEIGHT`, or 0.15 m above a taller object's top."""
-    near, far = sighting.near_face(theta_deg), sighting.near_face(theta_deg + 180.0)
-    s = np.arange(-far - 0.01, near + 0.01, PROFILE_STEP)[:: max(1, int(0.0254 / PROFILE_STEP))]
-    ceiling = world.robot.sonar_ceiling(world.robot.preferred_reach)
-    origins, _, dists = _down_line(world, sighting, theta_deg, s, ceiling, error, pivot)
-    height = PROFILE_HEIGHT
-    for origin_z, dist in zip(origins[:, 2].tolist(), dists.tolist()):
-        if dist >= 0:
-            height = max(height, origin_z - dist + 0.15)
-    return float(height)
+    def line(self, xy: np.ndarray, z: float, side=None) -> tuple[np.ndarray, np.ndarray]:
+        """Ping down from height ``z`` at each believed-frame point of ``xy`` ((k, 2)):
+        ``(heights, footprints)``, the height above the floor of each echo (NaN where the
+        sonar heard nothing or the robot could not take the pose) and the beam's
+        footprint radius at its range."""
+        points = []
+        displace = self.displace
+        for x, y in np.asarray(xy, dtype=float).tolist():
+            # A hair off the line keeps rays off mesh edges (rays through vertices can miss).
+            x, y = x + 1.1e-6, y + 0.7e-6
+            points.append(displace(x, y) if displace is not None else (x, y))
+        origins = np.c_[np.asarray(points).reshape(-1, 2), np.full(len(points), z)]
+        noise = self.rng is not None
+        targets = None
+        if noise and self.beam.position_jitter_in > 0:
+            jitter = self.beam.position_jitter_in * INCH
+            targets = origins + jitter * self.rng.standard_normal(origins.shape)
+        robot, m, d = self.world.robot, self.world.model, self.world.data
+        ok, where, axis, _ = robot.sonar_poses(origins, _DOWN, self.heading, targets)
+        heights = np.full(len(origins), np.nan)
+        footprints = np.zeros(len(origins))
+        taken = np.flatnonzero(ok)
+        if len(taken):
+            pings = sonar.ping_many(
+                m, d, where[taken], axis[taken], self.rng, noise, beam=self.beam, sides=side
+            )
+            for i, p in zip(taken.tolist(), pings):
+                if p.range is not None:
+                    heights[i] = where[i, 2] + axis[i, 2] * p.range
+                    footprints[i] = p.range * self.tan_half
+        return heights, footprints
 
-
-def _down_line(world, sighting, theta_deg, s, height, error, pivot, offset=0.0):
-    """The wrist sonar pinging straight down from ``height`` at the points ``s`` m along
-    the approach line (from vision's centre toward the robot, ``offset`` m to its left),
-    planned in the believed frame and displaced by the base's localisation ``error``:
-    ``(origins, beams, distances)``, a distance -1 where the ping met nothing."""
-    # Python floats, not numpy scalars: the same IEEE double arithmetic, without numpy's
-    # per-operation overhead (a line has up to a hundred points).
-    cx, cy = (float(c) for c in sighting.center)
-    u = sighting.direction(theta_deg)  # from the centre toward the robot
-    ux, uy = float(u[0]), float(u[1])
-    vx, vy = -uy, ux  # to the left of the approach
-    displace = _displacer(error, pivot)
-    points = []
-    for si in s.tolist():
-        # A hair off the line keeps rays off mesh edges (rays through vertices can miss).
-        x = cx + si * ux + offset * vx + 1.1e-6
-        y = cy + si * uy + offset * vy + 0.7e-6
-        if displace is not None:
-            x, y = displace(x, y)
-        points.append((x, y, height))
-    origins, beams, _ = world.robot.sonar_down_line(points, math.atan2(-u[1], -u[0]))
-    # The rays meet only the floor, room and object (never the robot), so they can be
-    # cast after the arm has visited every point.
-    m, d, ray = world.model, world.data, mujoco.mj_ray
-    geomid = np.array([-1], dtype=np.int32)
-    dists = np.array(
-        [
-            ray(m, d, origin, beam, SONAR_GROUPS, 1, -1, geomid)
-            for origin, beam in zip(origins, beams)
-        ]
-    )
-    return origins, beams, dists
+    def extent(self, origin, direction, lo: float, hi: float, z: float):
+        """Where along ``origin + t * direction`` (``t`` in ``[lo, hi]``) the sonar hears
+        the object: ``(t_first, t_last)``, each edge half-way between the outermost ping
+        that hears it and the silent one beyond; None if no ping does."""
+        ts = np.arange(lo, hi + PROFILE_STEP / 2, PROFILE_STEP)
+        o, u = np.asarray(origin, dtype=float), np.asarray(direction, dtype=float)
+        side = np.array([u[0], u[1], 0.0])
+        heights, _ = self.line(o[None, :2] + ts[:, None] * u[None, :2], z, side)
+        seen = np.flatnonzero(np.nan_to_num(heights, nan=0.0) > FLOOR_GATE)
+        if not len(seen):
+            return None
+        i0, i1 = int(seen[0]), int(seen[-1])
+        t0 = 0.5 * (ts[i0] + ts[i0 - 1]) if i0 > 0 else float(ts[i0])
+        t1 = 0.5 * (ts[i1] + ts[i1 + 1]) if i1 + 1 < len(ts) else float(ts[i1])
+        return float(t0), float(t1)
 
 
 def _displacer(error: ExecutionError | None, pivot):
@@ -151,58 +170,46 @@ def _displacer(error: ExecutionError | None, pivot):
     return displace
 
 
-RAISED = 0.003  # m: a sonar return this far above the floor is the object
-EDGE_SPLITS = 8  # bisections of an edge between two sonar samples (2.5 mm / 256)
+def scanner_for(world, sighting, theta_deg: float, error=None, pivot=None) -> DownScanner:
+    """The :class:`DownScanner` of an attempt from approach ``theta_deg``."""
+    u = sighting.direction(theta_deg)
+    return DownScanner(world, error, pivot, math.atan2(-u[1], -u[0]))
 
 
-class Ranger:
-    """Single downward sonar pings at believed-frame points (for centring scans)."""
+def look_height(scanner: DownScanner, sighting, theta_deg: float) -> float:
+    """A first look along the approach line from as high as the arm lifts the sonar:
+    the height (m) the next scans run from, :data:`SCAN_STANDOFF` above the highest
+    return (above the floor if the sonar heard nothing)."""
+    near, far = sighting.near_face(theta_deg), sighting.near_face(theta_deg + 180.0)
+    s = np.arange(-far - 0.01, near + 0.01 + LOOK_STEP / 2, LOOK_STEP)
+    ceiling = scanner.world.robot.sonar_ceiling(scanner.world.robot.preferred_reach)
+    heights, _ = scanner.line(_on_line(sighting, theta_deg, s), ceiling)
+    top = float(np.nanmax(heights)) if np.isfinite(heights).any() else 0.0
+    return max(top, 0.0) + SCAN_STANDOFF
 
-    def __init__(self, world, error: ExecutionError | None, pivot, height: float):
-        self.m, self.d = world.model, world.data
-        self.height = height
-        self.displace = _displacer(error, pivot)
-        self.geomid = np.array([-1], dtype=np.int32)
-        self._point = np.array([0.0, 0.0, height])  # mj_ray's origin, refilled per ping
 
-    def z(self, x: float, y: float) -> float:
-        x, y = x + 1.1e-6, y + 0.7e-6
-        if self.displace is not None:
-            x, y = self.displace(x, y)
-        point = self._point
-        point[0], point[1] = x, y
-        dist = mujoco.mj_ray(self.m, self.d, point, _DOWN, SONAR_GROUPS, 1, -1, self.geomid)
-        return self.height - dist if dist >= 0 else 0.0
+def _on_line(sighting, theta_deg: float, s: np.ndarray, offset: float = 0.0) -> np.ndarray:
+    """Points ``s`` m along the approach line (from vision's centre toward the robot),
+    ``offset`` m to its left: (k, 2)."""
+    c = np.asarray(sighting.center, dtype=float)
+    u = sighting.direction(theta_deg)
+    v = np.array([-u[1], u[0]])
+    return c[None, :] + s[:, None] * u[None, :] + offset * v[None, :]
 
-    def extent(self, origin, direction, lo: float, hi: float) -> tuple[float, float] | None:
-        """Outermost ``t`` in ``[lo, hi]`` along ``origin + t * direction`` where the sonar
-        sees the object (``(t_min, t_max)``), edges refined by bisection; None if nothing."""
-        ts = np.arange(lo, hi + PROFILE_STEP / 2, PROFILE_STEP).tolist()
-        ox, oy = float(origin[0]), float(origin[1])
-        dx, dy = float(direction[0]), float(direction[1])
 
-        def sees(t: float) -> bool:
-            return self.z(ox + t * dx, oy + t * dy) > RAISED
-
-        # Only the outermost samples that see the object matter, so the scan looks in
-        # from each end and stops at the first return (a ping changes nothing).
-        i0 = next((i for i, t in enumerate(ts) if sees(t)), None)
-        if i0 is None:
-            return None
-        i1 = next((i for i in range(len(ts) - 1, i0, -1) if sees(ts[i])), i0)
-
-        def refine(inside: float, outside: float) -> float:
-            for _ in range(EDGE_SPLITS):
-                mid = 0.5 * (inside + outside)
-                if sees(mid):
-                    inside = mid
-                else:
-                    outside = mid
-            return 0.5 * (inside + outside)
-
-        t0 = refine(ts[i0], ts[i0 - 1]) if i0 > 0 else ts[i0]
-        t1 = refine(ts[i1], ts[i1 + 1]) if i1 + 1 < len(ts) else ts[i1]
-        return t0, t1
+def sonar_profile(
+    scanner: DownScanner, sighting, theta_deg: float, height: float, offset: float = 0.0
+) -> Profile:
+    """Scan the wrist sonar along the approach line, looking down from ``height``, and
+    read the top: from beyond the far face to beyond the near face (as in a D-Scan),
+    ``offset`` m to the left of the (re-centred) centre line."""
+    near, far = sighting.near_face(theta_deg), sighting.near_face(theta_deg + 180.0)
+    s = np.arange(-far - CENTRE_MARGIN, near + CENTRE_MARGIN, PROFILE_STEP)
+    u = sighting.direction(theta_deg)
+    side = np.array([u[0], u[1], 0.0])
+    heights, footprints = scanner.line(_on_line(sighting, theta_deg, s, offset), height, side)
+    z = np.maximum(np.nan_to_num(heights, nan=0.0), 0.0)
+    return Profile(s=s, z=z, footprint=np.where(np.isnan(heights), 0.0, footprints))
 
 
 @dataclass(frozen=True)
@@ -221,34 +228,29 @@ class _Centred:
 
 
 def centre_on_object(
-    world, sighting, theta_deg: float, error, pivot, height: float = PROFILE_HEIGHT
-) -> tuple[object, float]:
+    scanner: DownScanner, sighting, theta_deg: float, height: float
+) -> tuple[Any, float]:
     """Find the object with the wrist sonar before a grasp: ``(view, lateral shift m)``.
 
-    A scan across the approach line through vision's centre finds the object's sides,
-    one along the line its near face (edges bisected to a hundredth of a millimetre).
-    Where they differ from vision's silhouette -- because the base is not quite where it
-    believes -- the robot moves its plan by the difference, as HERO's grasp scripts
-    re-found objects with the wrist sonar. Without error the shifts are the sonar's
-    disagreement with vision, a fraction of a millimetre.
+    A line across the approach through vision's centre finds the object's sides, then one
+    along the approach through the middle of those its ends. Where the middles differ
+    from vision's silhouette -- because the base is not quite where it believes, and by
+    what the sonar resolves -- the robot moves its plan by the difference, as HERO's
+    grasp scripts re-found objects with the wrist sonar.
     """
     center = np.asarray(sighting.center, dtype=float)
     u = sighting.direction(theta_deg)
     v = np.array([-u[1], u[0]])
-    ranger = Ranger(world, error, pivot, height)
     left, right = sighting.near_face(theta_deg + 90.0), sighting.near_face(theta_deg - 90.0)
-    across = ranger.extent(center, v, -right - CENTRE_MARGIN, left + CENTRE_MARGIN)
+    across = scanner.extent(center, v, -right - CENTRE_MARGIN, left + CENTRE_MARGIN, height)
     shift_t = 0.0
     if across is not None:
         shift_t = 0.5 * (across[0] + across[1]) - 0.5 * (left - right)
     line = center + shift_t * v
     near, far = sighting.near_face(theta_deg), sighting.near_face(theta_deg + 180.0)
-    along = ranger.extent(line, u, -far - CENTRE_MARGIN, near + CENTRE_MARGIN)
+    along = scanner.extent(line, u, -far - CENTRE_MARGIN, near + CENTRE_MARGIN, height)
     shift_s = 0.0
     if along is not None:
-        shift_s = along[1] - near
+        shift_s = 0.5 * (along[0] + along[1]) - 0.5 * (near - far)
     moved = center + shift_s * u + shift_t * v
     return _Centred(sighting, (float(moved[0]), float(moved[1]))), shift_t
-
-
-CENTRE_MARGIN = 0.03  # m beyond vision's silhouette that a centring scan looks

@@ -19,9 +19,9 @@ from hero_sim.grasping.table5 import APPROACHES, GRASPS, NO_GRAB
 from .paper import paper_table
 
 #: A grasp "works" on an object when its best approach succeeds in this fraction of trials.
-RATE_OK = 0.8
+RATE_OK = 0.9
 #: On a No-Grab object no grasp may succeed in more than this fraction of trials.
-NO_GRAB_MAX = 0.1
+NO_GRAB_MAX = 0.0
 
 SHORT = {
     "Front-Pinch": "FP",
@@ -151,12 +151,14 @@ def attempt_record(o, theta, trial: int, placement) -> dict:
         "pad_forces_n": [round(f, 2) for f in o.pad_forces_n],
         "pushed_mm": round(o.pushed_mm, 2),
         "perceived": bool(o.perceived),
+        "centre_error_mm": round(o.centre_error_mm, 2),
+        "wall_load_n": round(o.wall_load_n, 2),
         "placement": [round(float(v), 5) for v in placement],
     }
 
 
 def meets_targets(row: dict) -> bool | None:
-    """Whether a trials row meets the issue's targets: every Table 7 grasp at least
+    """Whether a trials row meets the grasp targets: every Table 7 grasp at least
     :data:`RATE_OK` from its best approach; No-Grab objects no grasp above
     :data:`NO_GRAB_MAX` (None for objects Table 7 does not list)."""
     expected = row["expected"]

@@ -152,61 +152,6 @@ def test_procedures_are_table5():
         get_procedure("Side-Grab")
 
 
-def _extent_by_full_scan(ranger, origin, direction, lo, hi):
-    """The centring extent as first written: ping every sample, refine the outermost."""
-    import numpy as np
-
-    from hero_sim.grasping import scans as c
-
-    def sees(t):
-        return ranger.z(origin[0] + t * direction[0], origin[1] + t * direction[1]) > c.RAISED
-
-    ts = np.arange(lo, hi + c.PROFILE_STEP / 2, c.PROFILE_STEP)
-    idx = np.nonzero([sees(t) for t in ts])[0]
-    if not len(idx):
-        return None
-
-    def refine(inside, outside):
-        for _ in range(c.EDGE_SPLITS):
-            mid = 0.5 * (inside + outside)
-            inside, outside = (mid, outside) if sees(mid) else (inside, mid)
-        return 0.5 * (inside + outside)
-
-    i0, i1 = int(idx[0]), int(idx[-1])
-    t0 = refine(ts[i0], ts[i0 - 1]) if i0 > 0 else float(ts[i0])
-    t1 = refine(ts[i1], ts[i1 + 1]) if i1 + 1 < len(ts) else float(ts[i1])
-    return t0, t1
-
-
-@pytest.mark.parametrize("yaw", [0.0, 23.0, 131.0])
-def test_centring_extent_is_the_outermost_of_a_full_scan(referee, yaw):
-    """The centring scan looks in from each end and stops at the first return: its
-    edges are exactly those of pinging every sample (a ping changes nothing), on a
-    yawed, offset box seen with the base's localisation error."""
-    import numpy as np
-
-    from hero_sim.grasping import scans as c
-    from hero_sim.grasping.noise import ExecutionError
-    from hero_sim.senses import vision
-
-    world = referee.world("magazine-box-upright-side")
-    world.place_object(0.03, -0.02, yaw)
-    sighting = vision.observe(world)
-    error = ExecutionError(base=(0.004, -0.003, 0.01), joints=(0.0,) * 5)
-    center = np.asarray(sighting.center)
-    seen = 0
-    for theta in (0.0, 90.0, 215.0):
-        u = sighting.direction(theta)
-        ranger = c.Ranger(world, error, center, c.PROFILE_HEIGHT)
-        for direction in (u, np.array([-u[1], u[0]])):
-            for lo, hi in ((-0.2, 0.2), (0.01, 0.2), (0.3, 0.4)):
-                got = ranger.extent(center, direction, lo, hi)
-                assert got == _extent_by_full_scan(ranger, center, direction, lo, hi)
-                seen += got is not None
-    assert seen >= 6  # most scans see the box; the one beyond it sees nothing
-    world.place_object()
-
-
 def test_arm_offsets_of_the_wrong_length_are_refused(referee):
     """Five arm joints, five tracking offsets: a shorter tuple is a clear error, not a
     silent broadcast or an index error deep in the controller."""

@@ -30,7 +30,7 @@ def attempt(obj, procedure, theta=0, **kw):
 @pytest.mark.parametrize("width_mm", (10, 30, 55, 85))
 def test_the_pads_press_with_the_commanded_force_whatever_the_width(width_mm):
     # A box whose long side (3.5 in) is the approach axis, so Front-Wrap closes on width.
-    box = user(name=f"slab-{width_mm}", shape="box", size=[width_mm / 25.4, 3.5, 2.0], mass=0.03)
+    box = user(name=f"slab-{width_mm}", shape="box", size=[3.5, width_mm / 25.4, 2.0], mass=0.03)
     for grip in (8.0, 4.0) if width_mm == 55 else (8.0,):
         out = attempt(box, "Front-Wrap", grip_n=grip)
         assert out.success, out.detail
@@ -52,8 +52,17 @@ def test_friction_comes_from_the_material_pair(monkeypatch):
 
 
 def test_a_load_beyond_the_arm_torque_limits_is_an_overload():
-    # 1.5 kg (3.3 lb, three times the rated payload) held by a full-strength grip.
-    heavy = user(name="heavy-can", shape="can", diameter=2.6, height=4.8, mass=1.5)
+    # 1.5 kg (3.3 lb, three times the rated payload) held by a full-strength grip; a
+    # 2 mm plastic wall, so that the squeeze does not crush it first.
+    heavy = user(
+        name="heavy-can",
+        shape="can",
+        diameter=2.6,
+        height=4.8,
+        mass=1.5,
+        material="polypropylene",
+        wall=0.08,
+    )
     out = attempt(heavy, "Front-Wrap", grip_n=20.0)
     assert not out.success and out.cause == "overload", out.detail
     light = attempt(
@@ -78,7 +87,7 @@ def test_a_squeeze_above_the_crush_force_crushes_the_foam_cup():
 def test_the_closing_ends_at_the_stall_with_the_squeeze_the_full_ramp_gives(width_mm, monkeypatch):
     # Ending the command ramp once the fingers stall at the force limit changes nothing
     # the referee sees; it only skips the ramp's idle rest.
-    box = user(name=f"slab-{width_mm}", shape="box", size=[width_mm / 25.4, 3.5, 2.0], mass=0.03)
+    box = user(name=f"slab-{width_mm}", shape="box", size=[3.5, width_mm / 25.4, 2.0], mass=0.03)
     stalled = attempt(box, "Front-Wrap")
     monkeypatch.setattr(phases, "STALL_UPDATES", 10**6)  # the ramp runs to its end
     full = attempt(box, "Front-Wrap")

@@ -1,0 +1,228 @@
+"""Grasps judged as a robotics reviewer would: centring by the real wrist sonar, a referee
+that judges holding, and crushing that follows the wall and the load. Mostly on user
+objects nobody tuned for, at yaws and offsets nobody picked for them.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from hero_sim.grasping import attempt as attempt_module
+from hero_sim.grasping.controllers import run_grasp
+from hero_sim.grasping.crush import WallLoad, yield_force
+from hero_sim.grasping.noise import ExecutionError, GraspNoise
+from hero_sim.grasping.phases import MIN_LIFT
+from hero_sim.grasping.referee import Referee
+from hero_sim.grasping.table5 import APPROACHES, GRASPS
+from hero_sim.world.catalog import get_object, object_from_table
+
+pytestmark = pytest.mark.physics  # MuJoCo simulations
+
+
+def user(**table):
+    return object_from_table(table, "test.toml", "objects[0]")
+
+
+def can(diameter: float, **extra):
+    return user(name=f"can-{diameter}", shape="can", diameter=diameter, height=4.8, **extra)
+
+
+def trials(spec, procedure: str, n: int, seed: int, noise=None):
+    """``n`` perturbed attempts (random yaw, random approach) on ``spec``."""
+    referee = Referee(user_objects=[spec])
+    noise = noise or GraspNoise(placement_yaw="random")
+    rng = np.random.default_rng(seed)
+    return [
+        referee.attempt(spec, procedure, float(rng.choice(APPROACHES)), noise=noise, rng=rng)
+        for _ in range(n)
+    ]
+
+
+# ------------------------------------------------------------------ centring
+def test_centring_pings_the_sonar_cone_never_an_exact_ray(monkeypatch):
+    box = user(name="tray", shape="box", size=[3.0, 2.2, 1.6], mass=0.05)
+    referee = Referee(user_objects=[box], placement=(0.03, -0.02, 21.0))
+    sighting = referee.sighting(box)
+
+    def no_exact_ray(*args, **kwargs):
+        raise AssertionError("a pre-grasp scan cast an exact ray")
+
+    monkeypatch.setattr(mujoco, "mj_ray", no_exact_ray)
+    world = referee.world(box)
+    world.place_object(*referee.placement)
+    out = run_grasp(world, "Front-Wrap", 90, sighting)
+    assert out.success, out.detail
+
+
+@pytest.mark.parametrize("yaw", [13.0, 97.0, 271.0])
+def test_centring_takes_out_most_of_the_base_error(yaw):
+    """The base stands 6 mm off where it believes (and 0.8 deg turned): the sonar's
+    centring leaves the hand within a few millimetres of the object's centre line."""
+    box = user(name="brick", shape="box", size=[2.4, 2.0, 2.5], mass=0.1)
+    referee = Referee(user_objects=[box], placement=(0.05, 0.04, yaw))
+    error = ExecutionError(base=(0.0045, -0.004, 0.014))
+    out = referee.attempt(box, "Front-Wrap", 0, placement=referee.placement, error=error)
+    assert out.centre_error_mm < 3.0, out
+    noisy = ExecutionError(base=error.base, sonar_seed=12345)
+    again = ExecutionError(base=error.base, sonar_seed=12345)
+    other = ExecutionError(base=error.base, sonar_seed=999)
+    a = referee.attempt(box, "Front-Wrap", 0, placement=referee.placement, error=noisy)
+    fresh = Referee(user_objects=[box], placement=referee.placement)  # runs it again
+    b = fresh.attempt(box, "Front-Wrap", 0, placement=referee.placement, error=again)
+    c = referee.attempt(box, "Front-Wrap", 0, placement=referee.placement, error=other)
+    assert a.centre_error_mm == b.centre_error_mm  # same seed, same scans
+    assert a.centre_error_mm != c.centre_error_mm  # the sonar's noise is in the scans
+    assert max(a.centre_error_mm, c.centre_error_mm) < 5.0
+
+
+def test_success_falls_as_clearance_runs_out():
+    """The gripper opens 3.5 in. A can wider than that is never held; one with under
+    1 mm of clearance per side is held at most half the time; a soda can almost always."""
+    wide = trials(can(3.6), "Front-Wrap", 10, seed=3)
+    assert not any(o.success for o in wide)
+    tight = trials(can(3.43), "Front-Wrap", 20, seed=4)
+    assert sum(o.success for o in tight) <= 10
+    soda = trials(can(2.6), "Front-Wrap", 20, seed=5)
+    assert sum(o.success for o in soda) >= 18
+    assert all(o.centre_error_mm < 6.0 for o in soda)
+
+
+# ------------------------------------------------------------------ holding
+def test_a_bowl_hanging_by_its_rim_is_held():
+    """Pinched at the rim it rises less than 2 in at its base and hangs; it is held, and
+    the robot's touch sensors say so too."""
+    bowl = user(
+        name="bowl", shape="cup", top_diameter=5.5, bottom_diameter=2.5, height=3.0, mass=0.15
+    )
+    referee = Referee(user_objects=[bowl], placement=(0.02, -0.03, 97.0))
+    outs = [referee.attempt(bowl, "Top-Pinch", t) for t in (0, 90)]
+    assert all(o.success for o in outs), [o.detail for o in outs]
+    assert any(o.lift_height < MIN_LIFT for o in outs)
+    assert all(o.perceived for o in outs)
+
+
+def test_a_heavy_can_that_sags_is_held():
+    """0.9 kg, twice the arm's rated payload, in a stiff-walled can: the arm sags under
+    it, the can does not rise the full 3 in, and it is still held."""
+    heavy = can(2.6, mass=0.9, material="polypropylene", wall=0.08)
+    referee = Referee(user_objects=[heavy], placement=(0.0, 0.0, 33.0))
+    out = referee.attempt(heavy, "Front-Wrap", 0)
+    light = referee.attempt(
+        user(name="light", shape="can", diameter=2.6, height=4.8, mass=0.1), "Front-Wrap", 0
+    )
+    assert out.success, out.detail
+    assert out.lift_height < light.lift_height - 0.002  # it sagged
+
+
+def test_touches_are_checked_after_every_physics_step_until_the_closing(monkeypatch):
+    box = user(name="block", shape="box", size=[2.0, 2.0, 2.0], mass=0.1)
+    referee = Referee(user_objects=[box])
+    world = referee.world(box)
+    sighting = referee.sighting(box)
+    world.place_object()
+    calls = []
+    steps_at_close = []
+    note = attempt_module.GraspRun.start_closing
+
+    def closing(self):
+        steps_at_close.append(self.steps)
+        note(self)
+
+    monkeypatch.setattr(attempt_module.GraspRun, "start_closing", closing)
+    contacts = attempt_module.contacts_for(world)
+    real = contacts.note_touch
+    monkeypatch.setattr(contacts, "note_touch", lambda d: calls.append(1) or real(d))
+    out = run_grasp(world, "Top-Hor-Grip", 0, sighting)
+    assert out.success, out.detail
+    assert steps_at_close and len(calls) == steps_at_close[0]
+
+
+# ------------------------------------------------------------------- crushing
+def test_a_wall_yields_at_a_force_growing_with_its_thickness_squared():
+    cup = get_object("coffee-cup-8oz")
+    assert yield_force(cup) == pytest.approx(cup.surface.crush_n)  # its reference wall
+    thin = user(
+        name="thin-cup",
+        shape="cup",
+        top_diameter=3.5,
+        bottom_diameter=2.1,
+        height=3.1,
+        material="polystyrene foam",
+        wall=0.045,
+    )
+    assert yield_force(thin) == pytest.approx(cup.surface.crush_n / 4)
+    assert yield_force(thin, 1.1) == pytest.approx(1.1 * yield_force(thin))
+
+
+def test_a_one_step_spike_is_not_a_sustained_load():
+    load = WallLoad(dt=0.01)
+    load.add((30.0, 0.0, 0.0))  # one 10 ms sample at 30 N
+    for _ in range(30):
+        load.add((8.0, 8.0, 0.0))
+    assert load.peak < 0.5 * 30.0
+    steady = WallLoad(dt=0.01)
+    for _ in range(30):
+        steady.add((8.0, 8.0, 4.0))
+    assert steady.peak == pytest.approx(10.0, rel=0.01)  # squeeze + half the weight
+
+
+def test_more_content_never_crushes_less():
+    """One foam cup design holding more and more: crushed trials never get fewer."""
+    crushed = []
+    for mass in (0.05, 0.4, 0.7, 1.0):
+        cup = user(
+            name=f"foam-{mass}",
+            shape="cup",
+            top_diameter=3.3,
+            bottom_diameter=2.2,
+            height=3.6,
+            material="polystyrene foam",
+            wall=0.09,
+            mass=mass,
+        )
+        outs = trials(cup, "Front-Wrap", 8, seed=7)
+        crushed.append(sum(o.cause == "crushed" for o in outs))
+    assert crushed == sorted(crushed), crushed
+    assert crushed[0] == 0 and crushed[-1] >= 6, crushed
+
+
+def test_crushing_rises_smoothly_with_grip_force():
+    """No cliff: between two grip forces 5 % apart, never do (almost) all trials flip."""
+    cup = get_object("coffee-cup-8oz")
+    referee = Referee()
+    share = []
+    noise = GraspNoise(placement_yaw="random")
+    for grip in (11.0, 11.55, 12.1, 12.7, 13.35, 14.0):
+        rng = np.random.default_rng(11)
+        n = 0
+        for _ in range(10):
+            placement, error = referee.draw(noise=noise, rng=rng)
+            world = referee.world(cup)
+            world.place_object(*placement)
+            out = run_grasp(
+                world, "Front-Wrap", 0, referee.sighting(cup, placement), error=error, grip_n=grip
+            )
+            n += out.cause == "crushed"
+        share.append(n / 10)
+    assert share[0] <= 0.2 and share[-1] >= 0.8, share
+    assert all(b - a <= 0.8 for a, b in zip(share, share[1:])), share
+
+
+# ------------------------------------------------- the robot's view agrees
+def test_touch_sensors_agree_with_the_referee_on_unseen_objects():
+    objects = [
+        user(name="mug", shape="cup", top_diameter=3.2, bottom_diameter=2.8, height=3.8),
+        user(name="jar", shape="can", diameter=2.9, height=4.0, material="PET", wall=0.03),
+        user(name="rod", shape="box", size=[8.0, 1.0, 1.0], placement="lying", mass=0.08),
+        user(name="tray", shape="open-box", size=[6.0, 4.0, 1.5], mass=0.1),
+        user(name="tin", shape="can", diameter=3.1, height=2.0, placement="lying"),
+    ]
+    referee = Referee(user_objects=objects, placement=(0.03, -0.04, 21.0))
+    outs = [referee.attempt(o, p, t) for o in objects for p in GRASPS for t in (0, 90)]
+    agree = sum(o.perceived == o.success for o in outs)
+    assert agree >= len(outs) - 1, [
+        (o.procedure, o.theta_deg, o.success, o.detail) for o in outs if o.perceived != o.success
+    ]
+    assert any(o.success for o in outs) and not all(o.success for o in outs)

@@ -1,0 +1,77 @@
+"""Grasp success against clearance: user cans from 2.6 to 3.6 in across (the gripper
+opens 3.5 in), each grasped by Front-Wrap from a random approach in perturbed trials
+(the grasp matrix's execution noise: placement, base localisation, arm tracking, the
+wrist sonar's noise in the centring scans). Prints, per diameter, the clearance per side,
+the share of trials held and the centring error the sonar left (mean and worst, mm).
+
+Usage: ``python tools/grasp_clearance.py [--trials N] [--seed S] [--diameters a,b,...]``
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from hero_sim.grasping.noise import GraspNoise
+from hero_sim.grasping.referee import Referee
+from hero_sim.grasping.table5 import APPROACHES
+from hero_sim.robot.kinematics import GRIPPER_OPEN
+from hero_sim.world.catalog import object_from_table
+
+DIAMETERS_IN = (2.6, 2.8, 3.0, 3.2, 3.3, 3.4, 3.42, 3.45, 3.48, 3.5, 3.6)
+
+
+def can(diameter_in: float):
+    """A user can (aluminium, default wall and mass) of that diameter, 4.8 in tall."""
+    table = {"name": f"can-{diameter_in:.2f}in", "shape": "can", "diameter": diameter_in}
+    table["height"] = 4.8
+    return object_from_table(table, "grasp_clearance.py", "objects[0]")
+
+
+def trials_of(diameter_in: float, trials: int, seed: int):
+    """``(held, centre errors mm, causes)`` over ``trials`` perturbed Front-Wrap attempts."""
+    spec = can(diameter_in)
+    referee = Referee(user_objects=[spec])
+    noise = GraspNoise(placement_yaw="random")
+    rng = np.random.default_rng([seed, int(round(diameter_in * 1000))])
+    held, errors, causes = 0, [], {}
+    for _ in range(trials):
+        theta = float(rng.choice(APPROACHES))
+        out = referee.attempt(spec, "Front-Wrap", theta, noise=noise, rng=rng)
+        held += out.success
+        if out.cause is not None:
+            causes[out.cause] = causes.get(out.cause, 0) + 1
+        if out.cause not in ("pushed", "jam"):
+            errors.append(out.centre_error_mm)
+    return held, errors, causes
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--trials", type=int, default=20)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--diameters", type=str, default=None, help="comma-separated, inches")
+    args = ap.parse_args(argv)
+    if args.trials < 1:
+        ap.error("--trials must be at least 1")
+    diameters = DIAMETERS_IN
+    if args.diameters:
+        try:
+            diameters = tuple(float(v) for v in args.diameters.split(","))
+        except ValueError:
+            ap.error("--diameters takes numbers in inches, e.g. 2.6,3.0,3.4")
+    opening_in = 2 * GRIPPER_OPEN / 0.0254
+    print(f"Front-Wrap, {args.trials} perturbed trials per can, opening {opening_in:.3f} in")
+    head = f"{'diameter in':>11s} {'clearance/side mm':>17s} {'held':>6s} {'centre err mm':>14s}"
+    print(f"{head}  causes")
+    for dia in diameters:
+        held, errors, causes = trials_of(dia, args.trials, args.seed)
+        clearance = (2 * GRIPPER_OPEN - dia * 0.0254) / 2 * 1000
+        err = f"{np.mean(errors):.2f} / {np.max(errors):.2f}" if errors else "-"
+        why = ", ".join(f"{k} {v}" for k, v in sorted(causes.items()))
+        print(f"{dia:11.2f} {clearance:17.2f} {held / args.trials:6.2f} {err:>14s}  {why}")
+
+
+if __name__ == "__main__":
+    main()
