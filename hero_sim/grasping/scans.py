@@ -11,7 +11,8 @@ blurred by the beam's footprint.
 
 1. :func:`look_height` -- a first look along the approach line from as high as the arm
    lifts the sonar: how tall the object is, so the next scans run
-   :data:`SCAN_STANDOFF` above its top.
+   :data:`SCAN_STANDOFF` above its top. Steps, standoff and the floor gate are the
+   D-Scan's (:mod:`hero_sim.senses.table4`).
 2. :func:`centre_on_object` -- a line across the approach through vision's centre finds
    the object's sides, a line along it its near and far ends; the middle of each pair is
    the object's centre as the sonar sees it (the beam's footprint widens both ends alike),
@@ -31,15 +32,17 @@ from typing import Any
 import numpy as np
 
 from hero_sim.senses import sonar
+from hero_sim.senses.table4 import FLOOR_GATE_IN, SCAN_STANDOFF_IN, SCAN_STEP_IN, SURVEY_STEP_IN
 from hero_sim.units import INCH
 
 from .noise import ExecutionError
 
-PROFILE_STEP = 0.0025  # m between pings along a scan line
-SCAN_STANDOFF = 6.0 * INCH  # m: the scans run this far above the object's top
-FLOOR_GATE = 0.3 * INCH  # m: a return this far above the floor is the object
+# As the Table 4 scans (D-Scan, H-Scan) move the sonar:
+PROFILE_STEP = SCAN_STEP_IN * INCH  # m between pings along a scan line (0.3 in)
+SCAN_STANDOFF = SCAN_STANDOFF_IN * INCH  # m: the scans run this far above the object's top
+FLOOR_GATE = FLOOR_GATE_IN * INCH  # m: a return this far above the floor is the object
+LOOK_STEP = SURVEY_STEP_IN * INCH  # m between the first look's pings (1 in)
 CENTRE_MARGIN = 0.05  # m beyond vision's silhouette that a scan looks
-LOOK_STEP = 0.0254  # m between the first look's pings
 _DOWN = np.array([0.0, 0.0, -1.0])
 
 
