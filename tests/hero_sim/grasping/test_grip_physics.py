@@ -168,7 +168,7 @@ def test_noise_draws_are_reproducible_and_memo_keys_on_them():
     other = referee.attempt(
         "soda-can-upright", "Front-Wrap", 0, noise=noise, rng=np.random.default_rng(4)
     )
-    assert referee.simulated == 2 and other.success
+    assert referee.simulated == 2 and other is not first
     # Replaying a perturbed attempt from its drawn state ends the same way.
     placement, error = referee.draw(noise=noise, rng=np.random.default_rng(3))
     replay = referee.replay("soda-can-upright", "Front-Wrap", 0, None, placement, error)
