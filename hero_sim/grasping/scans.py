@@ -117,11 +117,12 @@ class DownScanner:
             x, y = x + 1.1e-6, y + 0.7e-6
             points.append(displace(x, y) if displace is not None else (x, y))
         origins = np.c_[np.asarray(points).reshape(-1, 2), np.full(len(points), z)]
-        noise = self.rng is not None
+        rng = self.rng
+        noise = rng is not None
         targets = None
-        if noise and self.beam.position_jitter_in > 0:
+        if rng is not None and self.beam.position_jitter_in > 0:
             jitter = self.beam.position_jitter_in * INCH
-            targets = origins + jitter * self.rng.standard_normal(origins.shape)
+            targets = origins + jitter * rng.standard_normal(origins.shape)
         robot, m, d = self.world.robot, self.world.model, self.world.data
         ok, where, axis, _ = robot.sonar_poses(origins, _DOWN, self.heading, targets)
         heights = np.full(len(origins), np.nan)
