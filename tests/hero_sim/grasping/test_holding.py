@@ -196,23 +196,26 @@ def test_a_one_step_spike_is_not_a_sustained_load():
 
 
 def test_more_content_never_crushes_less():
-    """One foam cup design holding more and more: crushed trials never get fewer."""
+    """One foam cup design holding more and more (up to what it can hold): trial by
+    trial (the same placement, errors and wall strength), a cup crushed with some content
+    is crushed with more."""
     crushed = []
-    for mass in (0.05, 0.4, 0.7, 1.0):
+    for mass in (0.05, 0.25, 0.45, 0.65):
         cup = user(
             name=f"foam-{mass}",
             shape="cup",
-            top_diameter=3.3,
-            bottom_diameter=2.2,
-            height=3.6,
+            top_diameter=3.4,
+            bottom_diameter=2.6,
+            height=6.0,
             material="polystyrene foam",
             wall=0.09,
             mass=mass,
         )
-        outs = trials(cup, "Front-Wrap", 8, seed=7)
-        crushed.append(sum(o.cause == "crushed" for o in outs))
-    assert crushed == sorted(crushed), crushed
-    assert crushed[0] == 0 and crushed[-1] > 0, crushed
+        outs = trials(cup, "Front-Wrap", 12, seed=7)
+        crushed.append([o.cause == "crushed" for o in outs])
+    for less, more in zip(crushed, crushed[1:]):
+        assert all(b for a, b in zip(less, more) if a), crushed
+    assert not any(crushed[0]) and any(crushed[-1]), crushed
 
 
 def test_crushing_rises_smoothly_with_grip_force():
