@@ -11,6 +11,7 @@ from hero_sim.grasping import phases
 from hero_sim.grasping.controllers import CAUSES, run_grasp
 from hero_sim.grasping.noise import GraspNoise, draw_error, perturbed_placement
 from hero_sim.grasping.referee import Referee
+from hero_sim.world import plausible
 from hero_sim.world.catalog import MATERIALS, Material, object_from_table
 
 pytestmark = pytest.mark.physics  # MuJoCo simulations
@@ -27,7 +28,7 @@ def attempt(obj, procedure, theta=0, **kw):
     return run_grasp(world, procedure, theta, referee.sighting(obj), **kw)
 
 
-@pytest.mark.parametrize("width_mm", (10, 30, 55, 85))
+@pytest.mark.parametrize("width_mm", (13, 30, 55, 85))
 def test_the_pads_press_with_the_commanded_force_whatever_the_width(width_mm):
     # A box whose long side (3.5 in) is the approach axis, so Front-Wrap closes on width.
     box = user(name=f"slab-{width_mm}", shape="box", size=[3.5, width_mm / 25.4, 2.0], mass=0.03)
@@ -42,8 +43,9 @@ def test_the_pads_press_with_the_commanded_force_whatever_the_width(width_mm):
 
 def test_friction_comes_from_the_material_pair(monkeypatch):
     # The same 0.4 kg can: rubber at mu 0.2 cannot hold 3.9 N with 2 x 8 N, at 0.8 it can.
-    monkeypatch.setitem(MATERIALS, "slick", Material("slick", 0.2, 0.3, 100.0))
-    monkeypatch.setitem(MATERIALS, "grippy", Material("grippy", 0.8, 0.3, 100.0))
+    for name, mu in (("slick", 0.2), ("grippy", 0.8)):
+        monkeypatch.setitem(MATERIALS, name, Material(name, mu, 0.3, 100.0))
+        monkeypatch.setitem(plausible.LIGHTEST_AREAL, name, plausible.LIGHTEST_AREAL["PET"])
     can = dict(shape="can", diameter=2.6, height=4.8, mass=0.4)
     slick = attempt(user(name="can-slick", material="slick", **can), "Front-Wrap")
     grippy = attempt(user(name="can-grippy", material="grippy", **can), "Front-Wrap")
@@ -83,7 +85,7 @@ def test_a_squeeze_above_the_crush_force_crushes_the_foam_cup():
     assert hard.max_pad_force_n > foam.surface.crush_n
 
 
-@pytest.mark.parametrize("width_mm", (10, 55))
+@pytest.mark.parametrize("width_mm", (13, 55))
 def test_the_closing_ends_at_the_stall_with_the_squeeze_the_full_ramp_gives(width_mm, monkeypatch):
     # Ending the command ramp once the fingers stall at the force limit changes nothing
     # the referee sees; it only skips the ramp's idle rest.
