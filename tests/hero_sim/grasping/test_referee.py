@@ -149,6 +149,8 @@ def test_grasp_matrix_trials_report_rates_and_attempts(tmp_path):
         "pads_touch",
         "pad_force_n",
         "pushed_mm",
+        "centre_error_mm",
+        "wall_load_n",
     } <= set(record)
     # Every attempt started from its own perturbed placement of the trial.
     assert len({tuple(a["placement"]) for a in row["attempts"]}) == 2
