@@ -35,8 +35,9 @@ How each procedure derives its features (heights above the floor, in inches):
   down toward the object in 1 deg steps, up to 10 deg below level (no early stop). A
   ping hears the object when its echo is nearer than the floor could be along the
   steepest ray of a beam 3 sigma wider than nominal, with 0.5 in to spare. The feature
-  is the extent of the longest run of such pings: how deep the object reaches away
-  from the sensor, as an angle.
+  is the extent from the first to the last run of at least two such pings: how deep the
+  object reaches away from the sensor, as an angle (an open top's near and far rims
+  and the opening between them are all the object's).
 * ``H-Scan-0.3`` -> ``Width``, ``Front-Hole?``: the sonar, beam level toward the object,
   steps sideways across the silhouette (plus 1.5 in each side) in 0.3 in steps -- each
   step a new arm position -- in rows 1 in apart from 1 in above the floor until a row
@@ -59,6 +60,10 @@ How each procedure derives its features (heights above the floor, in inches):
   above the floor, less the beam footprint as for ``Width``; ``Top-Hole?`` the dip test
   of ``Front-Hole?`` on a line at least 1 in inside the silhouette's sides (a line just
   past a lying cup's rim looks over the thin rim into its mouth).
+
+A procedure that hears no echo of the object at all (a sweep with no object ping, an
+H-Scan whose first row is silent, a D-Scan with no echo above the floor gate: a flat
+disc lower than the gates) measures nothing: its features are unknown (None), not 0.
 
 Costs are Table 4's durations; moving to the position is priced by
 :mod:`hero_sim.robot.motion`.

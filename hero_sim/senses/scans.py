@@ -95,6 +95,8 @@ def h_scan(s: ArmSonar, sighting, d: float, theta: float) -> tuple[float | None,
     # The top row that still echoes is not evidence of an opening: a beam just over an
     # open cup's near rim looks down into it and sees its far inside wall.
     hole = max(row_dips[:-1], default=0) >= HOLE_MIN_PINGS
+    if not row_dips:  # no row echoed: the sonar saw nothing, so nothing is known
+        return None, None
     if cut:  # what was not scanned may hold the widest row or an opening
         return None, (True if hole else None)
     return width / INCH, hole
@@ -167,6 +169,8 @@ def d_scan(
             if abs(off) <= max(0.0, inner) + 1e-9:
                 dips = max(dips, count_dips(ranges[i0 : i1 + 1]))
     hole = dips >= HOLE_MIN_PINGS
+    if height == 0.0:  # no line saw anything above the floor gate: nothing is known
+        return None, None, None
     if cut:  # the object's extent, its top or its opening may lie where it was not scanned
         return None, None, (True if hole else None)
     return height / INCH, depth / INCH, hole

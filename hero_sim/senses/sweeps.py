@@ -42,8 +42,9 @@ def sweep(
     whose echoes are the object's form runs; runs less than ``GAP_DEG`` apart are one (a
     lost ping inside the object does not split it). With ``early_stop`` a side ends once
     a run has been followed by ``GAP_DEG`` without the object, and the run through (or
-    nearest to) the start is the object; otherwise the whole side is swept and the
-    longest run is the object.
+    nearest to) the start is the object; otherwise the whole side is swept and the object
+    spans from its first run to its last (runs of one ping only when there is nothing
+    else). No object ping at all: None (the sonar heard nothing).
 
     The sides are cast together, a batch of angles of each side per cast (``expected``: the
     first batch's size per side, where the side is expected to end; then ``2 GAP + 1``
@@ -129,14 +130,16 @@ class _Sides:
         return used, False
 
 
-def _extent(angles: list[float], on: list[bool], gap: int, step: float, early_stop: bool):
+def _extent(
+    angles: list[float], on: list[bool], gap: int, step: float, early_stop: bool
+) -> float | None:
     """The angular extent of the object's run among the pings heard (see :func:`sweep`)."""
     order = np.argsort(angles, kind="stable")
     ang = np.asarray(angles)[order]
     flags = np.asarray(on)[order]
     runs = merged_runs(flags, gap)
-    if not runs:
-        return 0.0
+    if not runs:  # no echo of the object: the sonar saw nothing, the extent is unknown
+        return None
     if early_stop:
         mid = float(np.argmin(np.abs(ang)))
         first, last = min(
@@ -144,7 +147,11 @@ def _extent(angles: list[float], on: list[bool], gap: int, step: float, early_st
             key=lambda r: 0 if r[0] <= mid <= r[1] else min(abs(r[0] - mid), abs(r[1] - mid)),
         )
     else:
-        first, last = max(runs, key=lambda r: (ang[r[1]] - ang[r[0]], -r[0]))
+        # The whole object, from its first echo to its last, whatever lies between: an
+        # open top echoes at its near and its far rim, and the gap between them (the beam
+        # looking into the opening) is the object's too. A lone echo is not the object.
+        solid = [r for r in runs if r[1] > r[0]] or runs
+        first, last = solid[0][0], solid[-1][1]
     return float(ang[last] - ang[first] + step)
 
 

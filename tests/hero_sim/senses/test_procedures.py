@@ -277,7 +277,7 @@ def test_a_full_tour_measures_72_features_at_the_papers_cost():
 def test_every_pose_of_every_feature_of_every_object_is_clear():
     """All 27 catalog objects, all 72 features, noise-free: no sonar pose the robot takes
     touches the object or the world (by MuJoCo's own collision pass), and every feature
-    is measurable at the catalog's sizes."""
+    but one the sonar cannot hear is measurable at the catalog's sizes."""
     from hero_sim.world.catalog import CATALOG
 
     total = P.PoseStats()
@@ -290,7 +290,11 @@ def test_every_pose_of_every_feature_of_every_object_is_clear():
         assert len(tour.values) == 72
     assert total.checked > 50_000
     assert total.colliding == 0 and total.max_penetration_m == 0.0, total
-    assert not any(unavailable.values()), unavailable
+    # One reading hears no echo at all: from 24 in, the lying 16 oz tumbler's round
+    # side echoes over 2 deg of the 1 deg sweep only, between two 5 deg steps. What the
+    # sonar did not hear is unknown, not an extent of 0.
+    unseen = {k: v for k, v in unavailable.items() if v}
+    assert unseen == {"tumbler-16oz-lying": ["Height-Degree-5@24in,0deg"]}, unseen
 
 
 def test_a_pose_the_robot_cannot_take_makes_the_feature_unavailable():
