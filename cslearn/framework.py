@@ -143,6 +143,9 @@ class ObjectState(Generic[NotesT]):
         self.excluded: frozenset[str] = frozenset()
         self.notes: NotesT = cast(NotesT, Notes() if notes is None else notes)
         self.correct: str | None = None
+        #: the classes seen to work on the object: the saved class and what the probe
+        #: reported with the success (:attr:`cslearn.probe.Attempt.works`)
+        self.worked: frozenset[str] = frozenset()
         self.tried: set[str] = set()  # features measured (or asked for) on this object
         self.unavailable: set[str] = set()  # measured, but cannot be measured here
 
@@ -282,7 +285,9 @@ class Learner(ABC, Generic[NotesT, IdentT]):
         """The new example: the values known for this object over the learner's features."""
         names = {f.name for f in self.features}
         values = {k: v for k, v in state.values.items() if k in names}
-        return Example(values=values, label=state.correct or "", name=state.record.name)
+        label = state.correct or ""
+        works = state.worked - {label}
+        return Example(values=values, label=label, name=state.record.name, works=works)
 
 
 def constructor_params(cls: type) -> tuple[str, ...]:
@@ -358,6 +363,7 @@ def run_object(
             # The probe may name the class canonically (the robot's "Front-Wrap@6in,*"
             # for an attempt from 90 deg); the example is saved under that name.
             state.correct = att.label or label
+            state.worked = frozenset({state.correct} | set(att.works))
             record.first_attempt_success = (
                 len(record.attempts) == 1 and record.predicted is not None
             )

@@ -48,13 +48,22 @@ class Example:
 
     Attributes:
         values: feature name -> value, only for the features that were measured.
-        label: the correct class (the class whose attempt succeeded).
+        label: the saved class (one whose attempt succeeded).
         name: what the object was (for reports), e.g. ``"tennis-can"``.
+        works: other classes seen to work on the object (what the probe reported with the
+            success; see :attr:`cslearn.probe.Attempt.works`). Empty: only ``label``, as
+            in every domain where one class works per object.
     """
 
     values: Mapping[str, Value]
     label: str
     name: str = ""
+    works: frozenset[str] = frozenset()
+
+    @property
+    def classes(self) -> frozenset[str]:
+        """Every class seen to work on the object: ``label`` and :attr:`works`."""
+        return self.works | {self.label}
 
 
 class _NumericCodebook:
@@ -113,6 +122,7 @@ class Library:
         self._codes = np.full((self._cap, nf), UNKNOWN, dtype=np.int32)
         self._nums = np.full((self._cap, nf), np.nan)
         self._labels = np.zeros(self._cap, dtype=np.int32)
+        self._works = np.zeros((self._cap, 4), dtype=bool)  # example x class: seen to work
         self.ncodes = np.zeros(nf, dtype=np.int64)  # codes in use per feature (upper bound)
         self._discrete: list[dict[Value, int]] = [{} for _ in self.features]
         self._numeric = [
@@ -121,6 +131,7 @@ class Library:
         self.numeric_mask = np.array([f.kind is Kind.NUMERIC for f in self.features], bool)
         spans = np.array([f.high - f.low for f in self.features], float)
         self.spans = np.where(spans > 0, spans, 1.0)
+        self.multiple = False  # some example has more than one class seen to work
         self.version = 0  # bumped on every change, for caches
         self.layout = 0  # bumped when codes are renumbered (merges) or a class appears
         for e in examples:
@@ -142,6 +153,38 @@ class Library:
     def labels(self) -> np.ndarray:
         return self._labels[: len(self.examples)]
 
+    @property
+    def works(self) -> BoolArray:
+        """(examples x classes): the classes seen to work on each example (its label's
+        column always)."""
+        out: BoolArray = self._works[: len(self.examples), : len(self.classes)]
+        return out
+
+    def common(self, idx: IntArray) -> BoolArray:
+        """Mask over :attr:`classes` of those seen to work on every example of ``idx``
+        (none for no examples). With one class per example: the label of a pure node."""
+        if not idx.size:
+            return np.zeros(len(self.classes), bool)
+        if not self.multiple:  # one class per example: the common one is a shared label
+            out = np.zeros(len(self.classes), bool)
+            labels = self.labels[idx]
+            if (labels == labels[0]).all():
+                out[labels[0]] = True
+            return out
+        shared: BoolArray = np.asarray(self.works[idx].all(axis=0))
+        return shared
+
+    def agreeing(self, classes: Iterable[str], idx: IntArray | None = None) -> BoolArray:
+        """Mask over the examples ``idx`` (default all) seen to work with one of
+        ``classes``: the examples a new one that works with ``classes`` agrees with."""
+        if idx is None:
+            idx = np.arange(len(self.examples))
+        cols = np.array([self.class_index[c] for c in classes if c in self.class_index], np.int64)
+        if not cols.size:
+            return np.zeros(idx.size, bool)
+        out: BoolArray = np.asarray(self.works[np.ix_(idx, cols)].any(axis=1))
+        return out
+
     def code_of(self, feature: str | int, value: Value | None) -> int:
         """The branch code ``value`` falls in for ``feature`` (UNSEEN if no example has it)."""
         j = feature if isinstance(feature, int) else self.index[feature]
@@ -161,6 +204,13 @@ class Library:
         if not isinstance(example.label, str) or not example.label:
             raise InvalidValueError(
                 f"example {example.name!r}: label must be a class name, not {example.label!r}"
+            )
+        if not isinstance(example.works, frozenset) or not all(
+            isinstance(c, str) and c for c in example.works
+        ):
+            raise InvalidTypeError(
+                f"example {example.name!r}: works must be a frozenset of class names, "
+                f"not {example.works!r}"
             )
         if not isinstance(example.values, Mapping):
             raise InvalidTypeError(
@@ -206,11 +256,19 @@ class Library:
                     self.ncodes[j] = len(table)
                 code = table[value]
             row_codes[j] = code
-        if example.label not in self.class_index:
-            self.layout += 1
-            self.class_index[example.label] = len(self.classes)
-            self.classes.append(example.label)
+        for c in [example.label, *sorted(example.works)]:
+            if c not in self.class_index:
+                self.layout += 1
+                self.class_index[c] = len(self.classes)
+                self.classes.append(c)
+        if len(self.classes) > self._works.shape[1]:
+            wider = np.zeros((self._cap, 2 * len(self.classes)), dtype=bool)
+            wider[:, : self._works.shape[1]] = self._works
+            self._works = wider
         self._labels[n] = self.class_index[example.label]
+        self._works[n, [self.class_index[c] for c in example.classes]] = True
+        if example.works - {example.label}:
+            self.multiple = True
         self.examples.append(example)
         self.version += 1
 
@@ -220,9 +278,11 @@ class Library:
         codes = np.full((self._cap, nf), UNKNOWN, dtype=np.int32)
         nums = np.full((self._cap, nf), np.nan)
         labels = np.zeros(self._cap, dtype=np.int32)
+        works = np.zeros((self._cap, self._works.shape[1]), dtype=bool)
         n = len(self.examples)
         codes[:n], nums[:n], labels[:n] = self._codes[:n], self._nums[:n], self._labels[:n]
-        self._codes, self._nums, self._labels = codes, nums, labels
+        works[:n] = self._works[:n]
+        self._codes, self._nums, self._labels, self._works = codes, nums, labels, works
 
     def indices_without(self, excluded: Iterable[str], idx: np.ndarray | None = None) -> np.ndarray:
         """Indices of the examples (of ``idx``; default all) whose class is not in ``excluded``."""
@@ -280,9 +340,7 @@ class Library:
             "format": FILE_FORMAT,
             "version": FILE_VERSION,
             "features": [_feature_to_json(f) for f in self.features],
-            "examples": [
-                {"name": e.name, "label": e.label, "values": dict(e.values)} for e in self.examples
-            ],
+            "examples": [_example_to_json(e) for e in self.examples],
         }
 
     def save(self, path: str | Path) -> None:
@@ -416,7 +474,21 @@ def _example_from_json(
             raise LibraryFileError(
                 f"{where}: feature {fname!r} ({f.kind.value}) must be {want}, not {value!r}"
             )
-    return Example(values=dict(values), label=label, name=name)
+    works = e.get("works", [])
+    if not isinstance(works, list) or not all(isinstance(c, str) and c for c in works):
+        raise LibraryFileError(f"{where} is malformed: 'works' must be a list of class names")
+    if classes is not None and not set(works) <= classes:
+        raise LibraryFileError(
+            f"{where}: unknown classes in 'works': {sorted(set(works) - classes)}"
+        )
+    return Example(values=dict(values), label=label, name=name, works=frozenset(works))
+
+
+def _example_to_json(e: Example) -> dict[str, Any]:
+    out: dict[str, Any] = {"name": e.name, "label": e.label, "values": dict(e.values)}
+    if e.works - {e.label}:
+        out["works"] = sorted(e.works - {e.label})
+    return out
 
 
 def _feature_to_json(f: Feature) -> dict[str, Any]:
@@ -452,7 +524,9 @@ def _feature_from_json(d: object) -> Feature:
 
 
 def majority(library: Library, idx: np.ndarray) -> str | None:
-    """The most common class among ``idx``; ties go to the alphabetically first class.
+    """The class of a leaf over the examples ``idx``: one seen to work on all of them
+    where there is one (the most common label among those), else the most common label;
+    ties go to the alphabetically first class.
 
     Alphabetical order is what reproduces section 2.1.1 (object 7 reaches a node whose
     examples are one Ball-Can-Grasp and one Small-Cup-Grasp, and the text says it is
@@ -461,5 +535,9 @@ def majority(library: Library, idx: np.ndarray) -> str | None:
     if idx.size == 0:
         return None
     counts = np.bincount(library.labels[idx], minlength=len(library.classes))
+    if library.multiple:
+        common = library.common(idx)
+        if common.any():
+            counts = np.where(common, counts, -1)
     top = counts.max()
     return min(library.classes[k] for k in np.flatnonzero(counts == top))

@@ -285,6 +285,11 @@ def expand_wild(
     h_b = np.log2(nb1) - xlogx(cls).sum(axis=1) / nb1
     h_b = np.where(h_b > 1e-9, h_b, 0.0)
     minority = np.where(n_b > 0, 1.0 - cls.max(axis=1) / nb1, 0.0)
+    if library.multiple:  # a child whose rules share a working class is a leaf
+        rows = [idx[r] for _, _, rows_s, _, _ in out_meta for r in rows_s]
+        agree = np.array([library.common(r).any() for r in rows], bool)
+        h_b = np.where(agree, 0.0, h_b)
+        minority = np.where(agree, 0.0, minority)
     m = cols.size
     if m:
         nc1 = np.maximum(library.ncodes[cols].astype(np.int64), 1)
@@ -347,7 +352,12 @@ class Lookahead:
         for lo in range(start, n, block):
             hi = min(n, lo + block)
             cb, kb = codes[lo:hi], known[lo:hi]
-            other = labels[None, :] != labels[lo:hi, None]  # (b, n)
+            other: BoolArray  # (b, n): of another class (no class seen to work on both)
+            if lib.multiple:
+                works = lib.works
+                other = np.asarray(~(works[lo:hi, None, :] & works[None, :, :]).any(axis=2))
+            else:
+                other = np.asarray(labels[None, :] != labels[lo:hi, None])
             # rows of the block refuted by any example (one that has all their values)
             has_all = ((codes[None, :, :] == cb[:, None, :]) | ~kb[:, None, :]).all(axis=2)
             more = nknown[None, :] > nknown[lo:hi, None]

@@ -46,6 +46,10 @@ class Attempt:
     cost: float = 0.0
     cause: str = ""
     details: Mapping[str, object] = field(default_factory=dict)
+    #: a success: the other classes the probe knows to work on the object (a robot's
+    #: ``*`` class covers every approach; what its own matching successes showed). The
+    #: example saved keeps them (:attr:`cslearn.library.Example.works`).
+    works: frozenset[str] = frozenset()
 
     def __bool__(self) -> bool:
         return self.success

@@ -243,6 +243,8 @@ def node_step(
     labels = library.labels[idx]
     if (labels == labels[0]).all() or candidates.size == 0:
         return Step(majority(library, idx), None)
+    if library.multiple and library.common(idx).any():  # a class works for every example
+        return Step(majority(library, idx), None)
     g = gains(library, idx, candidates) if gain_values is None else gain_values
     if chooser is not None:
         pref = None

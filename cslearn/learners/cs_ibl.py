@@ -127,13 +127,7 @@ class CSIBL(InstanceLearner[DistanceNotes, Match]):
         info = Match(idx, dist, now, low, high, ident)
         # Stopping rule: an identified example whose upper bound beats every other class.
         labels = lib.labels[idx]
-        k = len(lib.classes)
-        class_low = np.full(k, np.inf)
-        np.minimum.at(class_low, labels, low)
-        order = np.argsort(class_low)
-        best_class = order[0]
-        second = class_low[order[1]] if k > 1 else np.inf
-        other_low = np.where(labels[ident] == best_class, second, class_low[best_class])
+        other_low = self._other_low(idx, labels, low)[labels[ident]]
         wins = ident[high[ident] < other_low]
         if wins.size:
             best = wins[np.lexsort((wins, high[wins]))[0]]
@@ -143,11 +137,28 @@ class CSIBL(InstanceLearner[DistanceNotes, Match]):
         cands = ident[has_missing]
         if cands.size == 0:
             chosen = ident[np.argmin(now[ident])]
-            blocking = np.flatnonzero((labels != labels[chosen]) & (low <= high[chosen] + 1e-12))
+            other = ~lib.works[idx, labels[chosen]] if lib.multiple else labels != labels[chosen]
+            blocking = np.flatnonzero(other & (low <= high[chosen] + 1e-12))
             cands = blocking[inc.missing_rows(idx[blocking]).any(axis=1)]
         if cands.size:
             info.choice = self._choose(state, idx, inc, now, cands)
         return info
+
+    def _other_low(self, idx: IntArray, labels: IntArray, low: FloatArray) -> FloatArray:
+        """Per class: the least lower bound among the examples of ``idx`` of another class
+        (with several classes seen to work on an example: the examples not seen to work
+        with it)."""
+        k = len(self.library.classes)
+        if self.library.multiple:
+            works = self.library.works[idx]
+            return np.array([low[~works[:, c]].min(initial=np.inf) for c in range(k)])
+        class_low = np.full(k, np.inf)
+        np.minimum.at(class_low, labels, low)
+        order = np.argsort(class_low)
+        second = class_low[order[1]] if k > 1 else np.inf
+        out = np.full(k, class_low[order[0]])
+        out[order[0]] = second
+        return out
 
     def _choose(
         self,
@@ -209,7 +220,7 @@ class CSIBL(InstanceLearner[DistanceNotes, Match]):
         values = {k: v for k, v in state.values.items() if k in lib.index}
         _, diff = lib.differences(values, idx)
         gap = np.sqrt((diff**2).sum(axis=1))
-        other = lib.labels != lib.class_index.get(state.correct or "", -1)
+        other = ~lib.agreeing(state.worked)
         conflicting = np.flatnonzero(other & (gap <= self.c + 1e-9))
         if not conflicting.size:
             return fuller_example(state, self.features, self.error_cost, error)

@@ -336,7 +336,7 @@ class CSID3(Learner[TreeNotes, TreeNotes]):
         lib = self.library
         if not len(lib) or state.correct is None:
             return np.zeros(0, dtype=np.int64)
-        other = np.flatnonzero(lib.labels != lib.class_index.get(state.correct, -1))
+        other = np.flatnonzero(~lib.agreeing(state.worked))
         values = {k: v for k, v in state.values.items() if k in lib.index}
         if self.c == 0.0:
             # Fast path: keep the examples that have every value the new example has.

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..features import Value
 from ..framework import IdentT, Learner, NotesT, ObjectState
-from ..library import BoolArray, FloatArray, IntArray, Library
+from ..library import BoolArray, FloatArray, IntArray, Library, majority
 
 
 @dataclass(frozen=True)
@@ -98,6 +98,8 @@ def nearest_class(library: Library, idx: IntArray, dist: FloatArray) -> str | No
     if idx.size == 0:
         return None
     near = idx[dist <= dist.min() + 1e-12]
+    if library.multiple:  # a class seen to work on all of them, where there is one
+        return majority(library, near)
     counts = np.bincount(library.labels[near], minlength=len(library.classes))
     return min(library.classes[k] for k in np.flatnonzero(counts == counts.max()))
 

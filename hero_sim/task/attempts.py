@@ -32,6 +32,7 @@ from hero_sim.task.classes import (
     NO_GRAB,
     grasp_label,
     parse_grasp_label,
+    save_rule,
     saved_label,
 )
 from hero_sim.task.environment import RobotEnvironment
@@ -82,6 +83,7 @@ class Attempts:
         self.grasps_executed = 0
         self.tried: set[tuple[str, int]] = set()
         self.holding: tuple[str, int, str] | None = None  # picked up while verifying No-Grab
+        self.works: frozenset[str] = frozenset()  # other classes seen to work (save_rule)
 
     def attempt(self, label: str) -> Attempt:
         """Execute class ``label`` (the Probe protocol's ``attempt``)."""
@@ -104,7 +106,8 @@ class Attempts:
         if theta is None:  # "don't care": approach from the orientation nearest to reach
             theta = self.probe.nav.nearest(APPROACHES, GRASP_DISTANCE_IN)
         ok, cause, seconds, saved = self._grasp(procedure, theta, label)
-        return Attempt(label=saved, success=ok, cost=seconds, cause=cause)
+        works = self.works if ok else frozenset()
+        return Attempt(label=saved, success=ok, cost=seconds, cause=cause, works=works)
 
     def _grasp(
         self, procedure: str, theta: int, label: str, verifying: bool = False
@@ -165,16 +168,24 @@ class Attempts:
         return draw_error(noise, rng)
 
     def _saved_class(self, procedure: str, theta: int) -> str:
-        """The class the robot saves after ``procedure`` from ``theta`` succeeded, from
-        what it knows (classes.saved_label), and the success remembered as evidence."""
+        """The class the robot saves after ``procedure`` from ``theta`` succeeded, by
+        :func:`~hero_sim.task.classes.save_rule` from what it knows (its own successes on
+        matching descriptions), with the other classes seen to work in :attr:`works`;
+        the success is remembered as evidence."""
         env, values = self.env, self.probe.values
         approaches: set[int] = set()
-        for seen, p, t in env.successes:
-            if p == procedure and _matching(env.features, values, seen):
-                approaches |= set(APPROACHES) if t is None else {t}
-        saved = saved_label(procedure, theta, approaches, self.probe.round_seen)
-        star = parse_grasp_label(saved)[1] is None
-        env.successes.append((dict(values), procedure, None if star else theta))
+        carried, remembered = [], []
+        for seen, p, t, kept in env.successes:
+            if _matching(env.features, values, seen):
+                carried.append(kept)
+                remembered.append(grasp_label(p, t))
+                if p == procedure:
+                    approaches |= set(APPROACHES) if t is None else {t}
+        default = saved_label(procedure, theta, approaches, self.probe.round_seen)
+        failed = self.tried - {(procedure, theta)}
+        saved, self.works = save_rule(default, carried, remembered, failed)
+        star = parse_grasp_label(default)[1] is None
+        env.successes.append((dict(values), procedure, None if star else theta, saved))
         return saved
 
     def _no_grab(self, label: str) -> Attempt:

@@ -15,6 +15,23 @@ with evidence of its own:
   feature both measured agrees within its expected error, at least one shared), cover
   all four approach orientations -- a success saved as ``*`` counts for all four.
 
+**Several grasps may work on one object** (an upright can takes a Front-Wrap or a
+Top-Hor-Grip), so what works is a set, and one rule (:func:`save_rule`) decides what is
+saved after every success, in every robot scenario:
+
+* the saved class is one the robot saw work now: the success's class, or for a ``*``
+  class the class of any approach. Among those it is the one its own earlier successes
+  on matching descriptions were saved as most often (ties: Table 5's order), so an
+  object is saved under the class its matching examples already carry whenever that
+  class worked; with no such success it is the class :func:`saved_label` names;
+* the example also keeps, as other classes seen to work, the classes of those matching
+  successes, less every class this presentation refused (a failure from an approach
+  rules out that class and the procedure's ``*``).
+
+The learners read the set (:attr:`cslearn.library.Example.works`): a tree leaf takes a
+class seen to work on all its examples where one exists, so examples of one object
+saved under two working classes no longer split the tree for ever.
+
 The referee's view of all 20 grasps is a test oracle and the grasp matrix's business;
 the robot never reads it to name a class.
 """
@@ -22,7 +39,8 @@ the robot never reads it to name a class.
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
+from collections import Counter
+from collections.abc import Iterable, Sequence
 
 import numpy as np
 
@@ -40,6 +58,8 @@ __all__ = [
     "parse_grasp_label",
     "grasp_labels",
     "saved_label",
+    "covered",
+    "save_rule",
     "round_footprint",
     "ROUND_SPREAD_M",
 ]
@@ -106,3 +126,47 @@ def saved_label(procedure: str, theta: int, approaches: Iterable[int], round_see
     if round_seen or seen >= set(APPROACHES):
         return grasp_label(procedure, None)
     return grasp_label(procedure, theta)
+
+
+def covered(label: str) -> set[str]:
+    """The classes a success saved as ``label`` shows to work: itself, and for a ``*``
+    class (it works from every approach) the class of each approach."""
+    procedure, theta = parse_grasp_label(label)
+    if procedure == NO_GRAB or theta is not None:
+        return {label}
+    return {label} | {grasp_label(procedure, t) for t in APPROACHES}
+
+
+def table5_order(label: str) -> tuple[int, int]:
+    """Sort key of Table 5's order: the procedure, then ``*`` before each approach."""
+    procedure, theta = parse_grasp_label(label)
+    rank = GRASP_PROCEDURES.index(procedure) if procedure in GRASP_PROCEDURES else -1
+    return rank, -1 if theta is None else APPROACHES.index(theta)
+
+
+def save_rule(
+    default: str,
+    carried: Sequence[str],
+    remembered: Iterable[str],
+    failed: Iterable[tuple[str, int]],
+) -> tuple[str, frozenset[str]]:
+    """The class to save after a success, and the other classes seen to work on the
+    object (see the module doc).
+
+    Args:
+        default: the class :func:`saved_label` names for the success.
+        carried: the classes the robot saved for its earlier successes on matching
+            descriptions (one per success).
+        remembered: the classes those successes showed to work.
+        failed: the (procedure, approach) pairs that failed on this presentation.
+    """
+    refused: set[str] = set()
+    for procedure, theta in failed:
+        refused |= {grasp_label(procedure, theta), grasp_label(procedure, None)}
+    now = covered(default)
+    votes = Counter(c for c in carried if c in now)
+    saved = min(votes, key=lambda c: (-votes[c], table5_order(c))) if votes else default
+    works = set(now)
+    for c in remembered:
+        works |= covered(c)
+    return saved, frozenset(works - refused - {saved})
