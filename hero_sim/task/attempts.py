@@ -174,16 +174,14 @@ class Attempts:
         the success is remembered as evidence."""
         env, values = self.env, self.probe.values
         approaches: set[int] = set()
-        carried, remembered = [], []
+        carried = []
         for seen, p, t, kept in env.successes:
             if _matching(env.features, values, seen):
                 carried.append(kept)
-                remembered.append(grasp_label(p, t))
                 if p == procedure:
                     approaches |= set(APPROACHES) if t is None else {t}
         default = saved_label(procedure, theta, approaches, self.probe.round_seen)
-        failed = self.tried - {(procedure, theta)}
-        saved, self.works = save_rule(default, carried, remembered, failed)
+        saved, self.works = save_rule(default, carried)
         star = parse_grasp_label(default)[1] is None
         env.successes.append((dict(values), procedure, None if star else theta, saved))
         return saved

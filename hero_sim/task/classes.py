@@ -19,18 +19,18 @@ with evidence of its own:
 Top-Hor-Grip), so what works is a set, and one rule (:func:`save_rule`) decides what is
 saved after every success, in every robot scenario:
 
-* the saved class is one the robot saw work now: the success's class, or for a ``*``
-  class the class of any approach. Among those it is the one its own earlier successes
-  on matching descriptions were saved as most often (ties: Table 5's order), so an
-  object is saved under the class its matching examples already carry whenever that
-  class worked; with no such success it is the class :func:`saved_label` names;
-* the example also keeps, as other classes seen to work, the classes of those matching
-  successes, less every class this presentation refused (a failure from an approach
-  rules out that class and the procedure's ``*``).
+* the classes seen to work are the success's class and, for a ``*`` class, the class of
+  each approach it covers -- what this presentation tried and paid for, never another
+  object's outcome;
+* the saved class is the one of those that the robot's earlier successes on matching
+  descriptions were saved as most often (ties: Table 5's order), so an object is saved
+  under the class its matching examples already carry whenever that class worked now;
+  with no such success it is the class :func:`saved_label` names.
 
-The learners read the set (:attr:`cslearn.library.Example.works`): a tree leaf takes a
-class seen to work on all its examples where one exists, so examples of one object
-saved under two working classes no longer split the tree for ever.
+The example keeps the other classes seen to work (:attr:`cslearn.library.Example.works`)
+and the learners read the set: a tree leaf takes a class seen to work on all its
+examples where one exists, so a ``Front-Wrap@6in,*`` and a ``Front-Wrap@6in,90deg``
+example of one object agree on ``Front-Wrap@6in,90deg`` instead of splitting the tree.
 
 The referee's view of all 20 grasps is a test oracle and the grasp matrix's business;
 the robot never reads it to name a class.
@@ -144,12 +144,7 @@ def table5_order(label: str) -> tuple[int, int]:
     return rank, -1 if theta is None else APPROACHES.index(theta)
 
 
-def save_rule(
-    default: str,
-    carried: Sequence[str],
-    remembered: Iterable[str],
-    failed: Iterable[tuple[str, int]],
-) -> tuple[str, frozenset[str]]:
+def save_rule(default: str, carried: Sequence[str]) -> tuple[str, frozenset[str]]:
     """The class to save after a success, and the other classes seen to work on the
     object (see the module doc).
 
@@ -157,16 +152,8 @@ def save_rule(
         default: the class :func:`saved_label` names for the success.
         carried: the classes the robot saved for its earlier successes on matching
             descriptions (one per success).
-        remembered: the classes those successes showed to work.
-        failed: the (procedure, approach) pairs that failed on this presentation.
     """
-    refused: set[str] = set()
-    for procedure, theta in failed:
-        refused |= {grasp_label(procedure, theta), grasp_label(procedure, None)}
     now = covered(default)
     votes = Counter(c for c in carried if c in now)
     saved = min(votes, key=lambda c: (-votes[c], table5_order(c))) if votes else default
-    works = set(now)
-    for c in remembered:
-        works |= covered(c)
-    return saved, frozenset(works - refused - {saved})
+    return saved, frozenset(now - {saved})

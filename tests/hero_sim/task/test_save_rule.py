@@ -14,32 +14,24 @@ def test_a_star_class_covers_every_approach():
 
 
 def test_with_no_matching_success_the_class_that_worked_is_saved():
-    saved, works = save_rule("Top-Hor-Grip@6in,180deg", [], [], [])
+    saved, works = save_rule("Top-Hor-Grip@6in,180deg", [])
     assert saved == "Top-Hor-Grip@6in,180deg" and works == frozenset()
 
 
 def test_the_class_matching_examples_carry_is_saved_when_it_worked():
     # worked as "*" now; the matching examples were saved from 90 deg: keep theirs
-    saved, works = save_rule(FW, ["Front-Wrap@6in,90deg"] * 2 + [FW], ["Front-Wrap@6in,90deg"], [])
+    saved, works = save_rule(FW, ["Front-Wrap@6in,90deg"] * 2 + [FW])
     assert saved == "Front-Wrap@6in,90deg"
-    assert FW in works and saved not in works
+    assert works == covered(FW) - {saved}
 
 
-def test_another_grasp_that_worked_on_matching_descriptions_is_kept_in_the_set():
+def test_a_class_that_did_not_work_now_is_never_saved_nor_in_the_set():
     # the can was saved as Front-Wrap before; now a Top-Hor-Grip picked it up
-    saved, works = save_rule(THG, [FW], [FW], [])
-    assert saved == THG  # it never saves a class it did not see work now
-    assert FW in works
-
-
-def test_a_class_the_object_refused_is_not_in_the_set():
-    # Front-Wrap from 0 deg failed on this presentation before the Top-Hor-Grip worked
-    saved, works = save_rule(THG, [FW], [FW], [("Front-Wrap", 0)])
+    saved, works = save_rule(THG, [FW, FW])
     assert saved == THG
-    assert FW not in works and "Front-Wrap@6in,0deg" not in works
-    assert "Front-Wrap@6in,90deg" in works
+    assert not any(c.startswith("Front-Wrap") for c in works)
 
 
 def test_ties_go_to_table5_order():
-    saved, _ = save_rule(FW, ["Front-Wrap@6in,270deg", "Front-Wrap@6in,90deg"], [], [])
+    saved, _ = save_rule(FW, ["Front-Wrap@6in,270deg", "Front-Wrap@6in,90deg"])
     assert saved == "Front-Wrap@6in,90deg"
