@@ -181,8 +181,10 @@ class Attempts:
                 if p == procedure:
                     approaches |= set(APPROACHES) if t is None else {t}
         default = saved_label(procedure, theta, approaches, self.probe.round_seen)
-        saved, self.works = save_rule(default, carried)
-        star = parse_grasp_label(default)[1] is None
+        failed = self.tried - {(procedure, theta)}
+        round_seen = self.probe.round_seen
+        saved, self.works = save_rule(procedure, theta, default, carried, failed, round_seen)
+        star = parse_grasp_label(saved)[1] is None
         env.successes.append((dict(values), procedure, None if star else theta, saved))
         return saved
 

@@ -19,9 +19,11 @@ with evidence of its own:
 Top-Hor-Grip), so what works is a set, and one rule (:func:`save_rule`) decides what is
 saved after every success, in every robot scenario:
 
-* the classes seen to work are the success's class and, for a ``*`` class, the class of
-  each approach it covers -- what this presentation tried and paid for, never another
-  object's outcome;
+* the classes seen to work are the class of the grasp that succeeded (its procedure
+  from the approach it was executed from) and the ``*`` class when :func:`saved_label`
+  names one; the class of every approach only when vision saw a round footprint (any
+  approach is the same one). A class that failed on this presentation is never among
+  them, nor is its procedure's ``*``;
 * the saved class is the one of those that the robot's earlier successes on matching
   descriptions were saved as most often (ties: Table 5's order), so an object is saved
   under the class its matching examples already carry whenever that class worked now;
@@ -144,16 +146,35 @@ def table5_order(label: str) -> tuple[int, int]:
     return rank, -1 if theta is None else APPROACHES.index(theta)
 
 
-def save_rule(default: str, carried: Sequence[str]) -> tuple[str, frozenset[str]]:
-    """The class to save after a success, and the other classes seen to work on the
-    object (see the module doc).
+def save_rule(
+    procedure: str,
+    theta: int,
+    default: str,
+    carried: Sequence[str],
+    failed: Iterable[tuple[str, int]] = (),
+    round_seen: bool = False,
+) -> tuple[str, frozenset[str]]:
+    """The class to save after ``procedure`` from ``theta`` succeeded, and the other
+    classes seen to work on the object (see the module doc).
 
     Args:
+        procedure, theta: the grasp that succeeded and the approach it came from.
         default: the class :func:`saved_label` names for the success.
         carried: the classes the robot saved for its earlier successes on matching
             descriptions (one per success).
+        failed: the (procedure, approach) pairs that failed on this presentation.
+        round_seen: vision saw a round footprint.
     """
-    now = covered(default)
+    refused: set[str] = set()
+    for p, t in failed:
+        refused |= {grasp_label(p, t), grasp_label(p, None)}
+    now = {grasp_label(procedure, theta), default}
+    if round_seen:
+        now |= covered(default)
+    now -= refused - {grasp_label(procedure, theta)}
     votes = Counter(c for c in carried if c in now)
-    saved = min(votes, key=lambda c: (-votes[c], table5_order(c))) if votes else default
+    if votes:
+        saved = min(votes, key=lambda c: (-votes[c], table5_order(c)))
+    else:
+        saved = default if default in now else grasp_label(procedure, theta)
     return saved, frozenset(now - {saved})
