@@ -24,6 +24,7 @@ from cslearn.learners import LEARNERS
 from hero_sim.assets import bundled_scenarios, scenario_file
 from hero_sim.defaults import MAX_SEED
 from hero_sim.errors import ScenarioError
+from hero_sim.readers import check_nesting, read_integer, read_number, read_text_file
 from hero_sim.sweep import SweepOptions
 
 _MISSING = object()
@@ -83,8 +84,7 @@ class Table:
     ) -> int:
         """An integer in ``[minimum, maximum]`` (either bound may be None: unbounded)."""
         v = self.get(name, int, default, "an integer")
-        check_range(self, name, v, minimum, maximum)
-        return v
+        return read_integer(v, self.source, self.key(name), minimum, maximum)
 
     def number(
         self,
@@ -96,7 +96,7 @@ class Table:
     ) -> float:
         """A finite number (int or float) in ``[minimum, maximum]``, as a float."""
         v = self.get(name, (int, float), default, what)
-        return finite_number(self, name, v, minimum, maximum, what)
+        return read_number(v, self.source, self.key(name), minimum, maximum, what=what)
 
     def choice(self, name: str, choices, default: Any = _MISSING) -> str:
         v = self.get(name, str, default, "a string")
@@ -124,29 +124,11 @@ class Table:
             )
 
 
-def check_range(t: Table, name: str, v, minimum=None, maximum=None) -> None:
-    """Raise a :class:`ScenarioError` for ``t``'s key ``name`` unless
-    ``minimum <= v <= maximum``."""
-    if minimum is not None and maximum is not None and not minimum <= v <= maximum:
-        raise t.error(name, f"must be >= {minimum:g} and <= {maximum:g}, not {v!r}")
-    if minimum is not None and v < minimum:
-        raise t.error(name, f"must be >= {minimum:g}, not {v!r}")
-    if maximum is not None and v > maximum:
-        raise t.error(name, f"must be <= {maximum:g}, not {v!r}")
-
-
 def finite_number(t: Table, name: str, v, minimum=None, maximum=None, what="a number") -> float:
-    """``v`` as a float: a finite int or float (never a bool) within the bounds."""
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise t.error(name, f"must be {what}, not {v!r}")
-    try:
-        x = float(v)
-    except OverflowError:  # an integer beyond float range
-        x = math.inf
-    if not math.isfinite(x):
-        raise t.error(name, f"must be a finite number, not {v!r}")
-    check_range(t, name, x, minimum, maximum)
-    return x
+    """``v`` (the value of ``t``'s key ``name``) through the one numeric reader,
+    :func:`hero_sim.readers.read_number`: a finite int or float (never a bool) that a
+    float holds, within the bounds."""
+    return read_number(v, t.source, t.key(name), minimum, maximum, what=what)
 
 
 def unique_list(t: Table, name: str, items: list, max_items: int) -> None:
@@ -187,7 +169,14 @@ MAX_ABS_VALUE = 1e12  # |numeric value| of a feature, its error, low and high
 WORK_LIMIT_SECONDS = 30 * 24 * 3600.0
 
 
-def check_work(t: Table, key: str, runs: int, max_objects: int, seconds_per_object: float):
+def check_work(
+    t: Table,
+    key: str,
+    runs: int,
+    max_objects: int,
+    seconds_per_object: float,
+    fixed: tuple[int, float, str] | None = None,
+) -> float:
     """Refuse a scenario whose worst-case work exceeds :data:`WORK_LIMIT_SECONDS`.
 
     Args:
@@ -196,15 +185,25 @@ def check_work(t: Table, key: str, runs: int, max_objects: int, seconds_per_obje
         runs: learner runs the scenario expands into.
         max_objects: objects per run, at most.
         seconds_per_object: measured time of one object on one core (an upper estimate).
+        fixed: work that does not scale with the objects, ``(count, seconds each, what)``
+            (a synthetic run's exact optimum).
+
+    Returns:
+        The estimate (seconds on one core).
     """
     estimate = float(runs) * float(max_objects) * seconds_per_object
+    parts = f"{runs:,} runs x up to {max_objects:,} objects x ~{seconds_per_object:g} s"
+    if fixed is not None and fixed[1] > 0:
+        estimate += fixed[0] * fixed[1]
+        parts += f", plus {fixed[0]:,} {fixed[2]} x ~{fixed[1]:.3g} s"
     if estimate > WORK_LIMIT_SECONDS:
         raise t.error(
             key,
             f"the scenario would take up to {_duration(estimate)} of computing on one core "
-            f"({runs:,} runs x up to {max_objects:,} objects x ~{seconds_per_object:g} s); "
-            f"the limit is {_duration(WORK_LIMIT_SECONDS)}: lower '{key}' or 'max_objects'",
+            f"({parts}); the limit is {_duration(WORK_LIMIT_SECONDS)}: lower '{key}' or "
+            f"'max_objects'",
         )
+    return estimate
 
 
 def _duration(seconds: float) -> str:
@@ -249,6 +248,12 @@ def read_common(t: Table, name: str, kind: str, window: int, max_objects: int) -
         for ln in list(pt.data):
             if ln not in LEARNERS:
                 raise pt.error(ln, f"unknown learner; valid choices: {', '.join(sorted(LEARNERS))}")
+            if ln not in learners:  # a typo or a leftover would be silently ignored
+                raise pt.error(
+                    ln,
+                    f"learner {ln!r} is not in this scenario's learners "
+                    f"({', '.join(learners)}); add it to 'learners' or remove [params.{ln}]",
+                )
             lt = pt.table(ln)
             allowed = LEARNERS[ln].PARAMS
             for key in lt.data:
@@ -271,7 +276,7 @@ def read_common(t: Table, name: str, kind: str, window: int, max_objects: int) -
         name=name,
         source=t.source,
         kind=kind,
-        description=t.get("description", str, ""),
+        description=_description(t),
         seed=t.integer("seed", 0, minimum=0, maximum=MAX_SEED),
         learners=tuple(learners),
         params=params,
@@ -287,15 +292,32 @@ def read_common(t: Table, name: str, kind: str, window: int, max_objects: int) -
     return common
 
 
+def _description(t: Table) -> str:
+    """The scenario's one-line description: printable characters only (it heads the
+    report on a terminal)."""
+    text = t.get("description", str, "")
+    if not text.isprintable():
+        bad = next(c for c in text if not c.isprintable())
+        raise t.error("description", f"must be one line of printable characters; it holds {bad!r}")
+    return text
+
+
 def locate(name_or_path: str) -> Path:
     """The file of a scenario: a bare name is a bundled scenario, anything with a path
     separator or a ``.toml`` suffix a file."""
-    text = str(name_or_path)
+    text = name_or_path if isinstance(name_or_path, str) else None
+    if text is None or not text.strip():
+        raise ScenarioError(
+            repr(name_or_path),
+            None,
+            f"a scenario is a bundled name ({', '.join(bundled_scenarios())}) or a path to "
+            f"a .toml file, not {name_or_path!r}",
+        )
     if "/" in text or "\\" in text or text.endswith(".toml"):
         path = Path(text)
-        if not path.is_file():
+        if not path.exists():
             raise ScenarioError(text, None, "no such scenario file")
-        return path
+        return path  # (read_toml refuses what is not a regular file)
     path = scenario_file(text)
     if not path.is_file():
         raise ScenarioError(
@@ -308,19 +330,18 @@ def locate(name_or_path: str) -> Path:
 
 
 def read_toml(path: str | Path) -> dict:
-    """The parsed TOML of a scenario file; a missing or unreadable file, or bad TOML, is a
+    """The parsed TOML of a scenario file; a missing or unreadable file, one that is not a
+    regular file, one too large or nested too deeply, or bad TOML, is a
     :class:`ScenarioError` naming the file."""
     source = str(path)
+    text = read_text_file(path)  # a regular file of bounded size, before any parsing
+    check_nesting(text, source)
     try:
-        return tomllib.loads(Path(path).read_text())
-    except FileNotFoundError:
-        raise ScenarioError(source, None, "no such scenario file") from None
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(source, None, f"not valid TOML: {exc}") from None
-    except RecursionError:
-        raise ScenarioError(source, None, "nested too deeply to be a scenario file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ScenarioError(source, None, f"cannot be read: {exc}") from None
+    except RecursionError:  # (check_nesting should have refused it first)
+        raise ScenarioError(source, None, "nests too deeply to parse") from None
 
 
 # ---- the options of one run -------------------------------------------------------------------

@@ -128,7 +128,7 @@ from hero_sim.world.catalog import (
     object_from_table,
 )
 
-from .base import Common, RunOptions, Table, read_common
+from .base import MAX_LIST, Common, RunOptions, Table, read_common
 from .robot_keys import (
     GRASP_COST_POLICIES,
     MAX_OFFSET_IN,
@@ -213,6 +213,8 @@ def parse(t: Table, name: str) -> RobotScenario:
     common = read_common(t, name, "robot", window=32, max_objects=1000)
     user: list[ObjectSpec] = []
     raw_objects = t.get("objects", list, [], "an array of [[objects]] tables")
+    if len(raw_objects) > MAX_LIST:
+        raise t.error("objects", f"has {len(raw_objects)} tables; at most {MAX_LIST} are allowed")
     for i, table in enumerate(raw_objects):
         obj = object_from_table(table, t.source, f"objects[{i}]")
         if obj.slug in {u.slug for u in user}:

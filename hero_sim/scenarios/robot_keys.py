@@ -84,11 +84,7 @@ def numbers(t: Table, key: str, default: list[float], low: float, high: float) -
 
 
 def finite(t: Table, key: str, v, low: float, high: float) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise t.error(key, f"must be a number, not {v!r}")
-    if not low <= v <= high:
-        raise t.error(key, f"{v} is outside [{low}, {high}]")
-    return float(v)
+    return finite_number(t, key, v, low, high)
 
 
 def placement_yaw(t: Table) -> float | str | tuple[float, ...]:

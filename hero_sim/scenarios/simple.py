@@ -17,6 +17,7 @@ from cslearn.features import Feature, Kind
 from cslearn.runs import RunResult, run_sequence
 from hero_sim import results as res
 from hero_sim.reports import tables
+from hero_sim.readers import read_name
 from hero_sim.results import ScenarioResult
 
 from .base import (
@@ -54,6 +55,7 @@ def parse(t: Table, name: str) -> SimpleScenario:
     if len(ft.data) > MAX_LIST:
         raise ft.error(None, f"has {len(ft.data)} features; at most {MAX_LIST} are allowed")
     for fname in list(ft.data):
+        read_name(fname, t.source, ft.key(fname), "a feature name")
         f = ft.table(fname)
         kind = Kind(f.choice("kind", [k.value for k in Kind], "numeric"))
         low = f.number("low", 0.0, -MAX_ABS_VALUE, MAX_ABS_VALUE)
@@ -65,7 +67,7 @@ def parse(t: Table, name: str) -> SimpleScenario:
                 name=fname,
                 kind=kind,
                 cost=f.number("cost", minimum=0.0, maximum=MAX_COST, what="a cost (a number)"),
-                group=f.get("group", str, None),
+                group=_group(f),
                 error=f.number("error", 0.0, 0.0, MAX_ABS_VALUE),
                 low=low,
                 high=high,
@@ -77,12 +79,13 @@ def parse(t: Table, name: str) -> SimpleScenario:
         raise ft.error(None, "needs at least one feature")
     by_name = {f.name: f for f in features}
     ot = t.table("objects")
+    if len(ot.data) > MAX_LIST:
+        raise ot.error(None, f"has {len(ot.data)} objects; at most {MAX_LIST} are allowed")
     objects = []
     for oname in list(ot.data):
+        read_name(oname, t.source, ot.key(oname), "an object name")
         o = ot.table(oname)
-        label = o.get("class", str)
-        if not label.strip():
-            raise o.error("class", "must name the object's class, not be empty")
+        label = read_name(o.get("class", str), t.source, o.key("class"), "a class name")
         vt = o.table("values")
         for fname in vt.data:
             if fname not in by_name:
@@ -163,3 +166,9 @@ def run(scenario: SimpleScenario, learners: Sequence[str], options: RunOptions) 
     parts.append(tables.format_learners(doc["learners"]))
     text = "\n".join(parts) + recorded_note(doc.get("recordings", []))
     return ScenarioResult(scenario.name, KIND, seed, doc, text)
+
+
+def _group(f: Table) -> str | None:
+    """A feature's ``group`` (features of one group are measured together), or None."""
+    group = f.get("group", str, None)
+    return None if group is None else read_name(group, f.source, f.key("group"), "a group name")

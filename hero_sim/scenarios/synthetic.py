@@ -30,6 +30,7 @@ from cslearn.runs import RunResult, run_sequence
 from hero_sim import results as res
 from hero_sim.reports import tables
 from hero_sim.reports.paper import synthetic_statements
+from hero_sim.readers import read_name
 from hero_sim.results import ScenarioResult
 from hero_sim.sweep import run_sweep, sweep_identity_of
 from hero_sim.version import __version__
@@ -54,6 +55,12 @@ MAX_CONCEPT_CHARS = 2_000
 # 1.4 ms per object on the 2-core CI machine; CS-IBL slows as its library grows): the
 # basis of the work estimate that refuses absurd sizes.
 SECONDS_PER_OBJECT = 2e-3
+# Each run also computes the exact optimum over the concept's features (a dynamic program
+# over their partial assignments, at most 3^n of them, for n <= 12): measured 0.08 s for
+# n = 6, 1.8 s for n = 9 and 12 s for n = 10 on the loaded 2-core machine, i.e. about
+# 100-210 us per state; 2e-4 s per state is the upper estimate.
+OPTIMUM_SECONDS_PER_STATE = 2e-4
+OPTIMUM_MAX_FEATURES = 12  # above this the optimum is not computed (cslearn returns None)
 Progress = Callable[[str], None]
 
 
@@ -106,6 +113,7 @@ def parse(t: Table, name: str) -> SyntheticScenario:
             raise ct.error(None, f"has {len(ct.data)} features; at most {MAX_LIST} are allowed")
         costs = {}
         for fname in ct.data:
+            read_name(fname, t.source, ct.key(fname), "a feature name")
             c = ct.get(fname, (int, float), what="a cost (a number)")
             costs[fname] = finite_number(ct, fname, c, 0.0, MAX_COST, "a cost (a number)")
         ct.finish()
@@ -131,7 +139,7 @@ def parse(t: Table, name: str) -> SyntheticScenario:
                 raise t.error(f"irrelevant[{i}]", f"must be an integer 0..64, not {v!r}")
         cond = t.get("cost_conditions", list, what="a list of cost conditions")
         for i, v in enumerate(cond):
-            if v not in COST_CONDITIONS or isinstance(v, bool):
+            if isinstance(v, bool) or not isinstance(v, int) or v not in COST_CONDITIONS:
                 raise t.error(
                     f"cost_conditions[{i}]",
                     f"unknown condition {v!r}; valid choices: "
@@ -145,7 +153,12 @@ def parse(t: Table, name: str) -> SyntheticScenario:
     t.finish()
     cells = len(irrelevant) * len(conditions) if costs is None else 1
     check_work(
-        t, "runs", cells * runs * len(common["learners"]), common["max_objects"], SECONDS_PER_OBJECT
+        t,
+        "runs",
+        cells * runs * len(common["learners"]),
+        common["max_objects"],
+        SECONDS_PER_OBJECT,
+        fixed=(cells * runs, optimum_seconds(len(concept.names)), "exact optima"),
     )
     return SyntheticScenario(
         **common,
@@ -155,6 +168,13 @@ def parse(t: Table, name: str) -> SyntheticScenario:
         irrelevant=irrelevant,
         cost_conditions=conditions,
     )
+
+
+def optimum_seconds(n_features: int) -> float:
+    """Upper estimate of one run's exact optimum over ``n_features`` concept features."""
+    if n_features > OPTIMUM_MAX_FEATURES:
+        return 0.0
+    return 3.0**n_features * OPTIMUM_SECONDS_PER_STATE
 
 
 def _synthetic_runs(

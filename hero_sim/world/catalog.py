@@ -41,6 +41,7 @@ from typing import Any
 from cslearn.errors import UnknownNameError
 from hero_sim.assets import OBJECTS_DIR
 from hero_sim.errors import ScenarioError, SimulationError
+from hero_sim.readers import read_name, read_number
 from hero_sim.robot.kinematics import reach
 from hero_sim.world.plausible import (
     MAX_WALL_IN,
@@ -325,11 +326,7 @@ def _check_reach(spec: ObjectSpec, source: str, key: str) -> None:
 
 
 def _number(value: Any, source: str, key: str, low: float, high: float) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ScenarioError(source, key, f"expected a number, got {value!r}")
-    if not low <= value <= high:
-        raise ScenarioError(source, key, f"{value} is outside the valid range [{low}, {high}]")
-    return float(value)
+    return read_number(value, source, key, low, high)
 
 
 def _choice(value: Any, source: str, key: str, choices: Iterable[str]) -> str:
@@ -483,9 +480,7 @@ def _shape_and_name(t: _UserTable) -> tuple[str, str]:
             f"{key}.{unknown[0]}",
             f"unknown key for shape '{shape}'; valid keys: {', '.join(sorted(_KEYS[shape]))}",
         )
-    name = table.get("name")
-    if not isinstance(name, str) or not name.strip():
-        raise ScenarioError(source, f"{key}.name", "expected a non-empty string")
+    name = read_name(table.get("name"), source, f"{key}.name", "an object name")
     replaces = table.get("replace", False)
     if not isinstance(replaces, bool):
         raise ScenarioError(source, f"{key}.replace", f"expected true or false, got {replaces!r}")
