@@ -188,7 +188,7 @@ def run_options(args: argparse.Namespace, scenario) -> tuple[RunOptions, str | N
 
 
 def main(args: argparse.Namespace) -> int:
-    scenario = load_scenario(args.scenario or DEFAULT_SCENARIO)
+    scenario = load_scenario(DEFAULT_SCENARIO if args.scenario is None else args.scenario)
     options, target = run_options(args, scenario)
     paths: list[str | Path | None] = [target, options.stream, options.library_out]
     paths.append(options.sweep.rrd)
