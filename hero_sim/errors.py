@@ -17,6 +17,7 @@ __all__ = [
     "ScenarioError",
     "SimulationError",
     "OutputError",
+    "InvalidArgumentError",
     "CSLearnError",
     "UnknownNameError",
     "LibraryFileError",
@@ -48,3 +49,18 @@ class SimulationError(CSHeroError):
 
 class OutputError(CSHeroError):
     """An output path (result document, library, recording) that cannot be written."""
+
+
+class InvalidArgumentError(CSHeroError, ValueError):
+    """An argument of a public function or constructor that is of the wrong type or out of
+    range (a NaN angle, a start inside the object); the message names the argument.
+
+    Args:
+        where: the function or class (``"RobotProbe"``).
+        argument: the argument's name.
+        problem: what is wrong with it and what is allowed.
+    """
+
+    def __init__(self, where: str, argument: str, problem: str):
+        self.where, self.argument, self.problem = where, argument, problem
+        super().__init__(f"{where}: argument '{argument}': {problem}")

@@ -15,8 +15,11 @@ orientations.
 
 from __future__ import annotations
 
+import math
+import numbers
 from collections.abc import Iterable
 
+from hero_sim.errors import InvalidArgumentError
 from hero_sim.senses.vision import Sighting, observe
 from hero_sim.world.catalog import get_object
 from hero_sim.world.scene import World
@@ -126,6 +129,7 @@ class Referee:
         """
         spec = self.resolve(obj)
         proc = get_procedure(procedure).name
+        theta_deg = _angle(theta_deg)
         if error is None:
             placement, error = self.draw(placement, noise, rng)
         else:
@@ -163,6 +167,7 @@ class Referee:
         """
         spec = self.resolve(obj)
         proc = get_procedure(procedure).name
+        theta_deg = _angle(theta_deg)
         placement = self.placement if placement is None else tuple(map(float, placement))
         error = ExecutionError() if error is None else error
         if sighting is None:
@@ -202,3 +207,16 @@ class Referee:
     def duration(procedure: str) -> float:
         """Table 5's time (s) for executing ``procedure`` (No-Grab: 0)."""
         return get_procedure(procedure).seconds
+
+
+def _angle(theta_deg: float) -> float:
+    """An approach orientation (degrees) as a finite float; anything else is refused."""
+    if isinstance(theta_deg, bool) or not isinstance(theta_deg, numbers.Real):
+        raise InvalidArgumentError(
+            "Referee", "theta_deg", f"must be a number of degrees, not {theta_deg!r}"
+        )
+    if not math.isfinite(theta_deg):
+        raise InvalidArgumentError(
+            "Referee", "theta_deg", f"must be a finite number of degrees, not {theta_deg!r}"
+        )
+    return theta_deg

@@ -229,6 +229,38 @@ class Common:
     window: int = 100
     max_objects: int = 3000
 
+    def __post_init__(self) -> None:
+        # Checked again here, not only by the parser, so dataclasses.replace is safe.
+        src = self.source
+        if not isinstance(self.name, str) or not isinstance(src, str):
+            raise ScenarioError(str(src), "name", "a scenario's name and source are strings")
+        read_integer(self.seed, src, "seed", 0, MAX_SEED)
+        read_integer(self.window, src, "window", 1, MAX_WINDOW)
+        read_integer(self.max_objects, src, "max_objects", 1, MAX_OBJECTS)
+        if self.window > self.max_objects:
+            raise ScenarioError(
+                src,
+                "window",
+                f"{self.window} is more than max_objects ({self.max_objects}): no run could "
+                "ever converge; lower 'window' or raise 'max_objects'",
+            )
+        if not isinstance(self.learners, tuple) or not self.learners:
+            raise ScenarioError(src, "learners", "must be a non-empty tuple of learner names")
+        for i, ln in enumerate(self.learners):
+            if ln not in LEARNERS:
+                raise ScenarioError(
+                    src,
+                    f"learners[{i}]",
+                    f"unknown learner {ln!r}; valid choices: {', '.join(sorted(LEARNERS))}",
+                )
+        if len(set(self.learners)) != len(self.learners):
+            raise ScenarioError(src, "learners", "repeats a learner; list each once")
+        for ln in self.params:
+            if ln not in self.learners:
+                raise ScenarioError(
+                    src, f"params.{ln}", f"learner {ln!r} is not in this scenario's learners"
+                )
+
 
 def read_common(t: Table, name: str, kind: str, window: int, max_objects: int) -> dict:
     """Read the shared keys (robot parsers call this too)."""
@@ -272,7 +304,7 @@ def read_common(t: Table, name: str, kind: str, window: int, max_objects: int) -
                 raise lt.error(None, str(e)) from None
             params[ln] = dict(lt.data)
         pt.finish()
-    common = dict(
+    common: dict[str, Any] = dict(
         name=name,
         source=t.source,
         kind=kind,

@@ -95,9 +95,10 @@ import numpy as np
 
 from cslearn.library import Library
 from hero_sim import results as res
+from hero_sim.errors import ScenarioError
+from hero_sim.readers import read_integer, read_number
 from hero_sim.recording.writer import RerunRecorder
 from hero_sim.reports.robot import format_robot
-from hero_sim.version import __version__
 from hero_sim.results import ScenarioResult, mean, metrics_block
 from hero_sim.senses.procedures import position_features
 from hero_sim.sweep import (
@@ -121,6 +122,7 @@ from hero_sim.task.runner import (
 from hero_sim.task.spec import RobotTask
 from hero_sim.task.tree_costs import full_tour_cost
 from hero_sim.task.variation import DEFAULT_OFFSET_IN, FAILURE_EFFECTS, NO_GRAB_MODES, Variation
+from hero_sim.version import __version__
 from hero_sim.world.catalog import (
     CATALOG,
     ObjectSpec,
@@ -162,6 +164,10 @@ class RobotScenario(Common):
     no_grab: str = "attempts"
     compare_trees: bool = False
     test_passes: int = 1
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        _check_fields(self)
 
     @property
     def start_poses(self) -> tuple[tuple[float, float], ...]:
@@ -206,6 +212,51 @@ class RobotScenario(Common):
             test_passes=self.test_passes,
             description=self.description,
         )
+
+
+def _check_fields(s: RobotScenario) -> None:
+    """The parser's checks of the fields that need no geometry, so a scenario changed with
+    ``dataclasses.replace`` is as valid as a parsed one."""
+    src = s.source
+    names = set(CATALOG) | {u.slug for u in s.user_objects}
+    for key, items in (("training", s.training), ("test", s.test)):
+        if not isinstance(items, tuple):
+            raise ScenarioError(src, key, f"must be a tuple of object names, not {items!r}")
+        for i, item in enumerate(items):
+            if item not in names:
+                raise ScenarioError(src, f"{key}[{i}]", f"unknown object {item!r}")
+    if not s.training:
+        raise ScenarioError(src, "training", "must name at least one object")
+    read_integer(s.orders, src, "orders", 1, MAX_ORDERS)
+    read_integer(s.test_passes, src, "test_passes", 1, MAX_TEST_PASSES)
+    if s.test_passes > 1 and not s.test:
+        raise ScenarioError(src, "test_passes", "needs test objects")
+    for key, values, low, high in (
+        ("start_distances", s.start_distances, 0.0, 240.0),
+        ("start_orientations", s.start_orientations, -360.0, 360.0),
+    ):
+        if not values:
+            raise ScenarioError(src, key, "must not be empty")
+        for i, v in enumerate(values):
+            read_number(v, src, f"{key}[{i}]", low, high)
+    for key, value, choices in (
+        ("grasp_costs", s.grasp_costs, GRASP_COST_POLICIES),
+        ("failure_effects", s.failure_effects, FAILURE_EFFECTS),
+        ("no_grab", s.no_grab, NO_GRAB_MODES),
+    ):
+        if value not in choices:
+            raise ScenarioError(src, key, f"unknown value {value!r}; valid: {', '.join(choices)}")
+    if s.placement_offset_in is not None:
+        read_number(s.placement_offset_in, src, "placement_offset_in", 0.0, MAX_OFFSET_IN)
+    yaw = s.placement_yaw
+    if isinstance(yaw, str):
+        if yaw != "random":
+            raise ScenarioError(src, "placement_yaw", f'unknown value {yaw!r}; valid: "random"')
+    else:
+        for i, v in enumerate(yaw if isinstance(yaw, tuple) else (yaw,)):
+            read_number(v, src, f"placement_yaw[{i}]", -360.0, 360.0)
+        if isinstance(yaw, tuple) and not yaw:
+            raise ScenarioError(src, "placement_yaw", "must not be empty")
 
 
 def parse(t: Table, name: str) -> RobotScenario:

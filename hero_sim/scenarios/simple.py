@@ -17,6 +17,7 @@ from cslearn.features import Feature, Kind
 from cslearn.runs import RunResult, run_sequence
 from hero_sim import results as res
 from hero_sim.reports import tables
+from hero_sim.errors import ScenarioError
 from hero_sim.readers import read_name
 from hero_sim.results import ScenarioResult
 
@@ -43,6 +44,26 @@ class SimpleScenario(Common):
     objects: tuple[TableObject, ...] = ()
     order: tuple[str, ...] = ()
     cycle: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not self.features:
+            raise ScenarioError(self.source, "features", "needs at least one feature")
+        if not self.objects:
+            raise ScenarioError(self.source, "objects", "needs at least one object")
+        names = {o.name for o in self.objects}
+        for key, items in (("order", self.order), ("cycle", self.cycle)):
+            for i, item in enumerate(items):
+                if item not in names:
+                    raise ScenarioError(
+                        self.source,
+                        f"{key}[{i}]",
+                        f"unknown object {item!r}; valid choices: {', '.join(sorted(names))}",
+                    )
+        if not self.order and not self.cycle:
+            raise ScenarioError(
+                self.source, "order", "is empty and so is 'cycle': no object would be presented"
+            )
 
 
 _VALUE_TYPES = {Kind.BOOLEAN: (bool,), Kind.NUMERIC: (int, float), Kind.NOMINAL: (str,)}

@@ -30,7 +30,8 @@ from cslearn.runs import RunResult, run_sequence
 from hero_sim import results as res
 from hero_sim.reports import tables
 from hero_sim.reports.paper import synthetic_statements
-from hero_sim.readers import read_name
+from hero_sim.errors import ScenarioError
+from hero_sim.readers import read_integer, read_name, read_number
 from hero_sim.results import ScenarioResult
 from hero_sim.sweep import run_sweep, sweep_identity_of
 from hero_sim.version import __version__
@@ -81,6 +82,32 @@ class SyntheticScenario(Common):
     costs: Mapping[str, float] | None = None
     irrelevant: tuple[int, ...] = ()
     cost_conditions: tuple[int, ...] = ()
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        src = self.source
+        if not isinstance(self.concept, str) or not self.concept.strip():
+            raise ScenarioError(src, "concept", "must be a concept over feature names")
+        read_integer(self.runs, src, "runs", 1, MAX_RUNS)
+        if self.costs is not None:
+            if not self.costs:
+                raise ScenarioError(src, "costs", "needs at least one feature and its cost")
+            for name, cost in self.costs.items():
+                read_number(cost, src, f"costs.{name}", 0.0, MAX_COST)
+            return
+        if not self.irrelevant or not self.cost_conditions:
+            key = "irrelevant" if not self.irrelevant else "cost_conditions"
+            raise ScenarioError(src, key, "must not be empty (or give [costs])")
+        for i, n in enumerate(self.irrelevant):
+            read_integer(n, src, f"irrelevant[{i}]", 0, 64)
+        for i, c in enumerate(self.cost_conditions):
+            if isinstance(c, bool) or not isinstance(c, int) or c not in COST_CONDITIONS:
+                raise ScenarioError(
+                    src,
+                    f"cost_conditions[{i}]",
+                    f"unknown condition {c!r}; valid choices: "
+                    f"{', '.join(map(str, COST_CONDITIONS))}",
+                )
 
     @property
     def is_grid(self) -> bool:

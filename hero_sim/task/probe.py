@@ -26,6 +26,7 @@ verdict are :class:`~hero_sim.task.attempts.Attempts`.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -33,15 +34,18 @@ import numpy as np
 from cslearn.features import Feature
 from cslearn.probe import Attempt, Measurement
 from hero_sim import events as ev
-from hero_sim.errors import SimulationError
+from hero_sim.errors import InvalidArgumentError, SimulationError, UnknownNameError
 from hero_sim.task.attempts import Attempts
 from hero_sim.task.classes import round_footprint
 from hero_sim.task.environment import RobotEnvironment
 from hero_sim.task.knowledge import ObjectKnowledge, WorldState
 from hero_sim.task.moving import Navigator, Pose
-from hero_sim.units import m_to_in
+from hero_sim.units import in_to_m, m_to_in
 
 __all__ = ["RobotProbe"]
+
+#: The farthest start from the object's centre (inches): the scenarios' bound.
+MAX_START_IN = 240.0
 
 
 class RobotProbe:
@@ -78,6 +82,7 @@ class RobotProbe:
         rng: np.random.Generator,
         stream: Sequence[int] | None,
     ) -> None:
+        d, t = _checked_arguments(env, slug, start, rng, stream)
         self.env, self.name, self.rng = env, slug, rng
         self.stream = None if stream is None else tuple(int(v) for v in stream)
         self.by_name = {f.name: f for f in env.features}  # feature name -> feature
@@ -88,8 +93,15 @@ class RobotProbe:
             placement_rng = np.random.default_rng([self.stream[0], 8, *self.stream[1:]])
         self.state: WorldState = env.present(slug, placement_rng)
         k, stands = self._located()
+        if in_to_m(d) <= k.near_face(t):
+            raise InvalidArgumentError(
+                "RobotProbe",
+                "start",
+                f"{d:g} in from the centre at {t:g} deg is inside object {slug!r} (its near "
+                f"face is {m_to_in(k.near_face(t)):.1f} in from the centre there)",
+            )
         self.nav = Navigator(env, k, stands)
-        self.nav.start(*start)
+        self.nav.start(d, t)
         self.procedures: list[str] = []
         self.values: dict = {}  # what this robot measured on this presentation
         self.relocations = 0
@@ -284,3 +296,43 @@ class RobotProbe:
     def attempt(self, label: str) -> Attempt:
         with self.env.timed("probe"):
             return self.grasping.attempt(label)
+
+
+def _checked_arguments(
+    env: RobotEnvironment,
+    slug: str,
+    start: tuple[float, float],
+    rng: np.random.Generator,
+    stream: Sequence[int] | None,
+) -> tuple[float, float]:
+    """RobotProbe's arguments checked: the start as finite (distance in, orientation deg)."""
+    if not isinstance(slug, str) or slug not in env.objects:
+        raise UnknownNameError("object", str(slug), sorted(env.objects), where="RobotProbe")
+    try:
+        d, t = (float(v) for v in start)
+    except (TypeError, ValueError):
+        raise InvalidArgumentError(
+            "RobotProbe", "start", f"must be (distance in, orientation deg), not {start!r}"
+        ) from None
+    if not (math.isfinite(d) and math.isfinite(t)) or isinstance(start, (str, bytes)):
+        raise InvalidArgumentError("RobotProbe", "start", f"must be two finite numbers, not {start!r}")
+    if not (0.0 <= d <= MAX_START_IN and abs(t) <= 360.0):
+        raise InvalidArgumentError(
+            "RobotProbe",
+            "start",
+            f"must lie 0 .. {MAX_START_IN:g} in from the centre at -360 .. 360 deg, not {start!r}",
+        )
+    if not isinstance(rng, np.random.Generator):
+        raise InvalidArgumentError(
+            "RobotProbe", "rng", f"must be a numpy.random.Generator, not {type(rng).__name__}"
+        )
+    if stream is not None and (
+        isinstance(stream, (str, bytes))
+        or not all(isinstance(v, (int, np.integer)) and not isinstance(v, bool) for v in stream)
+        or len(stream) < 1
+        or any(int(v) < 0 for v in stream)
+    ):
+        raise InvalidArgumentError(
+            "RobotProbe", "stream", f"must be a sequence of integers >= 0, not {stream!r}"
+        )
+    return d, t
