@@ -80,7 +80,7 @@ def _check_bounds(
 ) -> None:
     lo, hi = _bound(low), _bound(high)
     if low is not None and high is not None and not low <= x <= high:
-        raise ScenarioError(source, key, f"must be >= {lo} and <= {hi}, not {_shown(given)}")
+        raise ScenarioError(source, key, f"must be in the range [{lo}, {hi}], not {_shown(given)}")
     if low is not None and x < low:
         raise ScenarioError(source, key, f"must be >= {lo}, not {_shown(given)}")
     if high is not None and x > high:

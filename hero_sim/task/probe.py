@@ -315,7 +315,9 @@ def _checked_arguments(
             "RobotProbe", "start", f"must be (distance in, orientation deg), not {start!r}"
         ) from None
     if not (math.isfinite(d) and math.isfinite(t)) or isinstance(start, (str, bytes)):
-        raise InvalidArgumentError("RobotProbe", "start", f"must be two finite numbers, not {start!r}")
+        raise InvalidArgumentError(
+            "RobotProbe", "start", f"must be two finite numbers, not {start!r}"
+        )
     if not (0.0 <= d <= MAX_START_IN and abs(t) <= 360.0):
         raise InvalidArgumentError(
             "RobotProbe",
