@@ -48,11 +48,11 @@ def test_infinite_c_still_means_measure_everything():
     [
         (COSTS.replace("A = 1", "A = inf"), "costs.A", "finite"),
         (COSTS.replace("A = 1", "A = nan"), "costs.A", "finite"),
-        (COSTS.replace("A = 1", "A = 1e308"), "costs.A", "<= 1e+09"),
+        (COSTS.replace("A = 1", "A = 1e308"), "costs.A", "[0, 1e+09]"),
         (COSTS + "[params.cs-id3]\ntie_tolerance = nan\n", "params.cs-id3.tie_tolerance", "finite"),
         ("window = 200\nmax_objects = 100\n" + COSTS, "window", "could ever converge"),
-        ("runs = 1000000000000\n" + COSTS, "runs", "<= 100000"),
-        ("seed = -1\n" + COSTS, "seed", ">= 0"),
+        ("runs = 1000000000000\n" + COSTS, "runs", "[1, 100000]"),
+        ("seed = -1\n" + COSTS, "seed", "[0, "),
         ("learners = ['ibl', 'ibl']\n" + COSTS, "learners[1]", "once"),
     ],
 )
