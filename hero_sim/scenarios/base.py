@@ -232,8 +232,12 @@ class Common:
     def __post_init__(self) -> None:
         # Checked again here, not only by the parser, so dataclasses.replace is safe.
         src = self.source
-        if not isinstance(self.name, str) or not isinstance(src, str):
-            raise ScenarioError(str(src), "name", "a scenario's name and source are strings")
+        if not isinstance(self.name, str) or not isinstance(src, str) or not isinstance(
+            self.description, str
+        ):
+            raise ScenarioError(
+                str(src), "name", "a scenario's name, source and description are strings"
+            )
         read_integer(self.seed, src, "seed", 0, MAX_SEED)
         read_integer(self.window, src, "window", 1, MAX_WINDOW)
         read_integer(self.max_objects, src, "max_objects", 1, MAX_OBJECTS)
@@ -255,6 +259,10 @@ class Common:
                 )
         if len(set(self.learners)) != len(self.learners):
             raise ScenarioError(src, "learners", "repeats a learner; list each once")
+        if not isinstance(self.params, Mapping) or not all(
+            isinstance(v, Mapping) for v in self.params.values()
+        ):
+            raise ScenarioError(src, "params", "must map learner names to parameter tables")
         for ln in self.params:
             if ln not in self.learners:
                 raise ScenarioError(

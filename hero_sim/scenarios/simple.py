@@ -47,12 +47,18 @@ class SimpleScenario(Common):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if not self.features:
-            raise ScenarioError(self.source, "features", "needs at least one feature")
-        if not self.objects:
-            raise ScenarioError(self.source, "objects", "needs at least one object")
+        for key, items, kind in (
+            ("features", self.features, Feature),
+            ("objects", self.objects, TableObject),
+        ):
+            if not isinstance(items, tuple) or not items:
+                raise ScenarioError(self.source, key, f"needs a non-empty tuple of {kind.__name__}")
+            if not all(isinstance(x, kind) for x in items):
+                raise ScenarioError(self.source, key, f"holds something that is not a {kind.__name__}")
         names = {o.name for o in self.objects}
         for key, items in (("order", self.order), ("cycle", self.cycle)):
+            if not isinstance(items, tuple):
+                raise ScenarioError(self.source, key, f"must be a tuple of object names, not {items!r}")
             for i, item in enumerate(items):
                 if item not in names:
                     raise ScenarioError(
