@@ -39,8 +39,18 @@ class ScenarioError(CSHeroError):
 
     def __init__(self, source: str, key: str | None, problem: str):
         self.source, self.key, self.problem = source, key, problem
-        where = f"{source}: key '{key}'" if key else str(source)
+        where = f"{shown(source)}: key '{shown(key)}'" if key else shown(source)
         super().__init__(f"{where}: {problem}")
+
+
+def shown(text: object) -> str:
+    """``text`` for a one-line message: a newline, a tab, a terminal escape or another
+    character that is not printable is written as its escape (``\\n``, ``\\x1b``), so
+    nothing a file holds can break the line or move the terminal's cursor."""
+    s = str(text)
+    if s.isprintable():
+        return s
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode() for c in s)
 
 
 class SimulationError(CSHeroError):

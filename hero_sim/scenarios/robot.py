@@ -136,6 +136,7 @@ from .robot_keys import (
     MAX_OFFSET_IN,
     MAX_ORDERS,
     MAX_TEST_PASSES,
+    check_library_values,
     check_robot_work,
     finite,
     footprint_radius_in,
@@ -431,7 +432,9 @@ def run_robot(
     """
     t0 = time.perf_counter()
     if library_in:  # a bad file is the user's to fix before any physics runs
-        Library.load(library_in, position_features(), classes=class_vocabulary())
+        check_library_values(
+            Library.load(library_in, position_features(), classes=class_vocabulary()), library_in
+        )
     identity = robot_identity(scenario, learners, seed, library_in)
     if resume and jsonl_path is not None and Path(jsonl_path).exists():
         read_stream(jsonl_path, identity)  # refuse another sweep's file before the physics

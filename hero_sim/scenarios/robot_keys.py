@@ -1,4 +1,5 @@
-"""The keys of a robot scenario: their validation and documented bounds.
+"""The keys of a robot scenario: their validation and documented bounds (and the values
+of a ``--library`` file the runs start from).
 
 See :mod:`hero_sim.scenarios.robot` for what each key means; ``docs/scenarios.md``
 ("Bounds") lists the bounds.
@@ -8,6 +9,9 @@ from __future__ import annotations
 
 import math
 
+from cslearn.errors import LibraryFileError
+from cslearn.features import Kind
+from cslearn.library import Library
 from hero_sim.units import m_to_in
 from hero_sim.world.catalog import TABLE8_EXTRA, TEST, TRAINING, ObjectSpec
 from hero_sim.world.objects import placed_bounds
@@ -107,3 +111,26 @@ def footprint_radius_in(obj: ObjectSpec) -> float:
     """How far (inches) the object's footprint reaches from its centre."""
     lo, hi = placed_bounds(obj)
     return m_to_in(math.hypot(max(-lo[0], hi[0]), max(-lo[1], hi[1])))
+
+
+#: A library value may lie this many ranges beyond its feature's nominal range (a user
+#: object can be larger than the paper's); farther is a corrupt file, not a measurement.
+LIBRARY_RANGE_SLACK = 10.0
+
+
+def check_library_values(library: Library, path: str) -> None:
+    """Refuse a library whose numeric values lie far outside their features' ranges
+    (1e308 for a height in inches), naming the file, the example and the feature."""
+    for i, example in enumerate(library.examples):
+        for feature in library.features:
+            v = example.values.get(feature.name)
+            if feature.kind is not Kind.NUMERIC or v is None or isinstance(v, bool):
+                continue
+            slack = LIBRARY_RANGE_SLACK * (feature.high - feature.low)
+            low, high = feature.low - slack, feature.high + slack
+            if not low <= float(v) <= high:
+                raise LibraryFileError(
+                    f"{path}: examples[{i}].values.{feature.name}: {v!r} is far outside the "
+                    f"feature's range [{feature.low:g}, {feature.high:g}] (at most "
+                    f"[{low:g}, {high:g}] is read)"
+                )

@@ -14,6 +14,10 @@ One module per class of problem; each has ``cases() -> list[Case]``:
 ``outputs``               output paths and concurrent runs on the same outputs
 ``resume``                ``--resume`` against a stream that no longer matches
 ``documents``             result documents given to ``cshero plot``
+``numbers``               numbers a float cannot hold, anywhere a file holds one
+``nesting``               nesting past the limit, FIFOs, devices, oversized files
+``names``                 unprintable names, params of absent learners, count bounds
+``work``                  work estimates that must count the exact optimum
 ``controls``              valid inputs that must reach the work
 ========================  ===========================================================
 
@@ -36,6 +40,9 @@ from tests.bad_inputs import (
     documents,
     flags,
     library,
+    names,
+    nesting,
+    numbers,
     outputs,
     resume,
     scenario_common,
@@ -43,6 +50,7 @@ from tests.bad_inputs import (
     scenario_robot,
     scenario_simple,
     scenario_synthetic,
+    work,
 )
 from tests.bad_inputs.case import Case
 from tests.bad_inputs.runner import Outcome, run_case
@@ -61,6 +69,10 @@ CLASSES = (
     outputs,
     resume,
     documents,
+    numbers,
+    nesting,
+    names,
+    work,
     controls,
 )
 
