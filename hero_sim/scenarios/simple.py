@@ -56,10 +56,10 @@ class SimpleScenario(Common):
             if not all(isinstance(x, kind) for x in items):
                 raise ScenarioError(self.source, key, f"holds something that is not a {kind.__name__}")
         names = {o.name for o in self.objects}
-        for key, items in (("order", self.order), ("cycle", self.cycle)):
-            if not isinstance(items, tuple):
-                raise ScenarioError(self.source, key, f"must be a tuple of object names, not {items!r}")
-            for i, item in enumerate(items):
+        for key, listed in (("order", self.order), ("cycle", self.cycle)):
+            if not isinstance(listed, tuple):
+                raise ScenarioError(self.source, key, f"must be a tuple of names, not {listed!r}")
+            for i, item in enumerate(listed):
                 if item not in names:
                     raise ScenarioError(
                         self.source,
