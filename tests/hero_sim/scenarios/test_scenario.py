@@ -54,7 +54,7 @@ SYN = 'kind = "synthetic"\nconcept = "(A and B) or (C and D)"\n'
             "together",
         ),
         ('kind = "synthetic"\nconcept = "A and or B"\n[costs]\nA=1\nB=1\n', "concept", "parse"),
-        (SYN + "runs = 0\n[costs]\nA=1\nB=1\nC=1\nD=1\n", "runs", ">= 1"),
+        (SYN + "runs = 0\n[costs]\nA=1\nB=1\nC=1\nD=1\n", "runs", "[1, "),
         (SYN + "seed = 'x'\n[costs]\nA=1\nB=1\nC=1\nD=1\n", "seed", "integer"),
         (SYN + "[params.cs-ibl]\nk = 1\n[costs]\nA=1\nB=1\nC=1\nD=1\n", "params.cs-ibl.k", "d, c"),
         (

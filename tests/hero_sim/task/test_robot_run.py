@@ -118,10 +118,10 @@ def _write(tmp_path, text):
         ),
         ('learners = ["cs-id4"]', ["learners[0]", "cs-id4", "cs-ibl"]),
         ("start_distances = [3]", ["start_distances[0]", "inside", "closed-box-11x9x12"]),
-        ("orders = -2", ["orders", ">= 1"]),
+        ("orders = -2", ["orders", "[1, "]),
         ('grasp_costs = "free"', ["grasp_costs", "ignore", "table5"]),
         ("test_passes = 2", ["test_passes", "needs test objects"]),
-        ("test_passes = 0", ["test_passes", ">= 1"]),
+        ("test_passes = 0", ["test_passes", "[1, "]),
         (
             'params = { cs-id3 = { identification = "tree" } }',
             ["params.cs-id3", "'path' or 'distance'"],
