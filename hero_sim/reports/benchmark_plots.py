@@ -39,7 +39,7 @@ def _save(fig: Any, out: Path, name: str) -> list[str]:
 
 def pareto(points: list[tuple[float, float, str]]) -> list[tuple[float, float, str]]:
     """The points (test cost, error rate, label) no other point beats on both."""
-    front = []
+    front: list[tuple[float, float, str]] = []
     for p in sorted(points):
         if not front or p[1] < front[-1][1]:
             front.append(p)

@@ -32,7 +32,6 @@ are test data and are deliberately not stored there.
 
 from __future__ import annotations
 
-import math
 import tomllib
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, replace
