@@ -12,6 +12,10 @@ Prints, in one run:
 * the wall time of one H-Sweep-1 deg with all its pings, best and median, with both
   engines (goal: 16 oz tumbler at 6 in, at most 4 ms median), at every sensing distance
   for a small and a large object;
+* per procedure on the 16 oz tumbler (noise on, Embree): CPU per instance, its pings and
+  rays, the effective rays per second within the procedure against one bare ``embreex``
+  call on exactly those rays, and the work per ping beyond that call (``--procedures``:
+  this table alone);
 * unless ``--quick``: overhead vision, a full 72-feature tour, and the moving-cost
   calibration (the tour's moving seconds over the whole catalog and the figure-12 move).
 
@@ -29,6 +33,16 @@ processes with this checkout's code alternating with N importing the checkout at
 (this, the other, this, ...); it prints every run, both medians and their ratios::
 
     python tools/bench_sonar.py --run expanded --against ../old-checkout --repeat 3
+
+``--procedures --against DIR --repeat N`` alternates the per-procedure table the same way;
+``--whole heavy|expanded --against DIR --repeat N`` times whole ``cshero`` processes (CPU
+of the process and its workers, and wall): ``heavy`` is the sensing-heavy run (ID3, which
+measures all 72 features of every object, on 30 presentations of six catalog objects,
+with sonar noise: :data:`SENSING_HEAVY`), ``expanded`` is ``cshero run expanded --workers
+2``, each checkout on its own bundled scenario::
+
+    python tools/bench_sonar.py --procedures --against ../old-checkout --repeat 3
+    python tools/bench_sonar.py --whole heavy --against ../old-checkout --repeat 3
 
 The machine is shared: figures are best-of and median-of-N of wall time, and the median
 of this thread's CPU time (which other jobs on the machine do not inflate); compare
