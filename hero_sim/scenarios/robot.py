@@ -432,9 +432,7 @@ def run_robot(
     """
     t0 = time.perf_counter()
     if library_in:  # a bad file is the user's to fix before any physics runs
-        check_library_values(
-            Library.load(library_in, position_features(), classes=class_vocabulary()), library_in
-        )
+        _check_library_file(library_in)
     identity = robot_identity(scenario, learners, seed, library_in)
     if resume and jsonl_path is not None and Path(jsonl_path).exists():
         read_stream(jsonl_path, identity)  # refuse another sweep's file before the physics
@@ -488,6 +486,12 @@ def run_robot(
         extra["recordings"] = recordings
     extra["wall_seconds"] = {"prepare": t_prepare, "total": time.perf_counter() - t0}
     return res.document(scenario.name, KIND, seed, blocks, **extra)
+
+
+def _check_library_file(path: str) -> None:
+    """Load the ``--library`` file as the runs will, and check its values' ranges."""
+    lib = Library.load(path, position_features(), classes=class_vocabulary())
+    check_library_values(lib, path)
 
 
 def class_vocabulary() -> list[str]:

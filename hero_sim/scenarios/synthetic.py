@@ -19,6 +19,7 @@ import numpy as np
 
 from cslearn.domains.synthetic import (
     COST_CONDITIONS,
+    Concept,
     ConceptSyntaxError,
     SyntheticDomain,
     grid_domain,
@@ -114,19 +115,24 @@ class SyntheticScenario(Common):
         return self.costs is None
 
 
-def parse(t: Table, name: str) -> SyntheticScenario:
-    common = read_common(t, name, "synthetic", window=100, max_objects=3000)
-    text = t.get("concept", str)
+def _concept(t: Table, text: str) -> Concept:
+    """The ``concept`` key parsed; too long, too deep or not parsing is refused by key."""
     if len(text) > MAX_CONCEPT_CHARS:
         raise t.error("concept", f"is {len(text)} characters; at most {MAX_CONCEPT_CHARS}")
     try:
-        concept = parse_concept(text)
+        return parse_concept(text)
     except RecursionError:
         raise t.error("concept", "is nested too deeply; use fewer parentheses") from None
     except ConceptSyntaxError as exc:
         raise t.error(
             "concept", f"does not parse: {exc}; use feature names, and, or, not, parentheses"
         ) from None
+
+
+def parse(t: Table, name: str) -> SyntheticScenario:
+    common = read_common(t, name, "synthetic", window=100, max_objects=3000)
+    text = t.get("concept", str)
+    concept = _concept(t, text)
     runs = t.integer("runs", 5, minimum=1, maximum=MAX_RUNS)
     costs = None
     irrelevant: tuple[int, ...] = ()
