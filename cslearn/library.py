@@ -370,55 +370,62 @@ class Library:
             LibraryFileError: missing, not JSON, another format/version, other features,
                 or malformed examples -- the message names the file and the example.
         """
-        path = Path(path)
-        try:
-            doc = json.loads(path.read_text())
-        except FileNotFoundError:
-            raise LibraryFileError(f"{path}: no such library file") from None
-        except IsADirectoryError:
-            raise LibraryFileError(f"{path}: is a directory, not a library file") from None
-        except (OSError, UnicodeDecodeError, ValueError, RecursionError) as exc:
-            raise LibraryFileError(
-                f"{path}: not a readable JSON library file ({exc}); delete it or restore it"
-            ) from None
-        if not isinstance(doc, dict) or doc.get("format") != FILE_FORMAT:
-            raise LibraryFileError(f"{path}: not a {FILE_FORMAT} file (key 'format')")
-        if doc.get("version") != FILE_VERSION or isinstance(doc.get("version"), bool):
-            raise LibraryFileError(
-                f"{path}: library file version {doc.get('version')!r}, this program reads "
-                f"version {FILE_VERSION}; re-create the library"
-            )
-        raw_features = doc.get("features")
-        if not isinstance(raw_features, list):
-            raise LibraryFileError(f"{path}: key 'features' must be a list of features")
-        file_features = []
-        for j, d in enumerate(raw_features):
-            try:
-                file_features.append(_feature_from_json(d))
-            except (KeyError, TypeError, ValueError, AttributeError, OverflowError) as exc:
-                raise LibraryFileError(
-                    f"{path}: feature {j} is malformed ({_problem(exc)}); re-create the library"
-                ) from None
-        if len({f.name for f in file_features}) != len(file_features):
-            raise LibraryFileError(f"{path}: a feature name appears twice in 'features'")
-        if features is not None:
-            want = [(f.name, f.kind) for f in features]
-            have = [(f.name, f.kind) for f in file_features]
-            if want != have:
-                raise LibraryFileError(
-                    f"{path}: the library was saved for other features "
-                    f"({', '.join(n for n, _ in have)}); expected {', '.join(n for n, _ in want)}"
-                )
-            file_features = list(features)
-        raw_examples = doc.get("examples")
-        if not isinstance(raw_examples, list):
-            raise LibraryFileError(f"{path}: key 'examples' must be a list of examples")
-        vocabulary = None if classes is None else set(classes)
-        by_name = {f.name: f for f in file_features}
-        examples = [
-            _example_from_json(path, k, e, by_name, vocabulary) for k, e in enumerate(raw_examples)
-        ]
+        file_features, examples = _read_library_file(Path(path), features, classes)
         return cls(file_features, examples)
+
+
+def _read_library_file(
+    path: Path, features: Sequence[Feature] | None, classes: Iterable[str] | None
+) -> tuple[list[Feature], list[Example]]:
+    """The features and checked examples of a library file (see :meth:`Library.load`)."""
+    try:
+        doc = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise LibraryFileError(f"{path}: no such library file") from None
+    except IsADirectoryError:
+        raise LibraryFileError(f"{path}: is a directory, not a library file") from None
+    except (OSError, UnicodeDecodeError, ValueError, RecursionError) as exc:
+        raise LibraryFileError(
+            f"{path}: not a readable JSON library file ({exc}); delete it or restore it"
+        ) from None
+    if not isinstance(doc, dict) or doc.get("format") != FILE_FORMAT:
+        raise LibraryFileError(f"{path}: not a {FILE_FORMAT} file (key 'format')")
+    if doc.get("version") != FILE_VERSION or isinstance(doc.get("version"), bool):
+        raise LibraryFileError(
+            f"{path}: library file version {doc.get('version')!r}, this program reads "
+            f"version {FILE_VERSION}; re-create the library"
+        )
+    raw_features = doc.get("features")
+    if not isinstance(raw_features, list):
+        raise LibraryFileError(f"{path}: key 'features' must be a list of features")
+    file_features = []
+    for j, d in enumerate(raw_features):
+        try:
+            file_features.append(_feature_from_json(d))
+        except (KeyError, TypeError, ValueError, AttributeError, OverflowError) as exc:
+            raise LibraryFileError(
+                f"{path}: feature {j} is malformed ({_problem(exc)}); re-create the library"
+            ) from None
+    if len({f.name for f in file_features}) != len(file_features):
+        raise LibraryFileError(f"{path}: a feature name appears twice in 'features'")
+    if features is not None:
+        want = [(f.name, f.kind) for f in features]
+        have = [(f.name, f.kind) for f in file_features]
+        if want != have:
+            raise LibraryFileError(
+                f"{path}: the library was saved for other features "
+                f"({', '.join(n for n, _ in have)}); expected {', '.join(n for n, _ in want)}"
+            )
+        file_features = list(features)
+    raw_examples = doc.get("examples")
+    if not isinstance(raw_examples, list):
+        raise LibraryFileError(f"{path}: key 'examples' must be a list of examples")
+    vocabulary = None if classes is None else set(classes)
+    by_name = {f.name: f for f in file_features}
+    examples = [
+        _example_from_json(path, k, e, by_name, vocabulary) for k, e in enumerate(raw_examples)
+    ]
+    return file_features, examples
 
 
 def write_atomic(path: str | Path, text: str) -> None:
