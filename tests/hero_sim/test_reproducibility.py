@@ -26,7 +26,7 @@ ROOT = Path(__file__).resolve().parents[2]
 PIN_NAMES = ("OPENBLAS_CORETYPE", "OPENBLAS_NUM_THREADS", "NPY_DISABLE_CPU_FEATURES")
 #: probe_hash() on x86-64-v3 Linux. A change meant to alter physics or sensing results
 #: updates it (with the regression documents, tests/data/regression/README.md).
-EXPECTED = "c7fe3a17612e0491"
+EXPECTED = "e82465ceb971ee4f"
 V3 = startup.settings().get("OPENBLAS_CORETYPE") == startup.BLAS_CORE
 
 

@@ -288,8 +288,12 @@ def test_a_sweep_file_resumes_only_under_the_settings_that_wrote_it(tmp_path):
     a, b = load_scenario(str(path)), load_scenario(str(path))
     assert settings_digest(a) == settings_digest(b)
     assert settings_digest(dataclasses.replace(a, description="other words")) == settings_digest(a)
-    for change in ({"window": 7}, {"noise": True}, {"test_passes": 2}, {"orders": 2}):
+    for change in ({"window": 7}, {"noise": True}, {"orders": 2}):
         assert settings_digest(dataclasses.replace(a, **change)) != settings_digest(a), change
+    # A second test pass needs test objects (validation refuses it without them).
+    tested = dataclasses.replace(a, test=("soda-can-lying",))
+    assert settings_digest(tested) != settings_digest(a)
+    assert settings_digest(dataclasses.replace(tested, test_passes=2)) != settings_digest(tested)
 
 
 VARIED = """
