@@ -76,7 +76,8 @@ class Progress:
         self.draw(force=True)
 
     def eta(self) -> float | None:
-        """Estimated seconds left, from this session's pace (objects when known)."""
+        """Estimated seconds left, from the pace since this sweep started or resumed
+        (objects when known; runs read back from the stream do not count)."""
         elapsed = time.monotonic() - self._start
         if self.objects_total:
             new = self.objects_done - self._start_objects
