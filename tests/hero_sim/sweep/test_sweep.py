@@ -38,7 +38,12 @@ HERE = Path(__file__).resolve().parent  # this module, importable by spawned wor
 # ---------------------------------------------------------------------- test runs
 @dataclass(frozen=True)
 class SlowSpec:
-    """A run that sleeps ``delay`` s and leaves a marker file per call in ``calls``."""
+    """A run that sleeps ``delay`` s and leaves a marker file per call in ``calls``.
+
+    ``after`` names a file the run waits for (up to a minute) before its delay, and
+    ``finished`` one it creates when it is done: an order between runs that holds on a
+    busy machine, where a bare delay races the pool's start-up.
+    """
 
     key: str
     scenario: str
@@ -47,6 +52,8 @@ class SlowSpec:
     calls: str | None = None
     fail: str = ""
     n_objects: int | None = None
+    after: str | None = None
+    finished: str | None = None
 
 
 def fake_run(spec) -> dict:
@@ -59,7 +66,12 @@ def fake_run(spec) -> dict:
         raise ZeroDivisionError("division by zero in the runner")
     if spec.fail == "crash":
         os._exit(3)  # a worker that dies (segfault, out of memory)
+    deadline = time.monotonic() + 60.0
+    while spec.after and not Path(spec.after).exists() and time.monotonic() < deadline:
+        time.sleep(0.01)
     time.sleep(spec.delay)
+    if spec.finished:
+        Path(spec.finished).touch()
     n = int(spec.key.split("-")[1])
     value = (n * 7919 + spec.seed * 104729) % 1000
     for _ in range(spec.n_objects or 0):
@@ -91,9 +103,13 @@ def serial_results():
 
 @pytest.fixture(scope="module")
 def process_results(tmp_path_factory):
-    # The first run is the slowest, so completion order differs from spec order.
-    path = tmp_path_factory.mktemp("pool") / "pool.jsonl"
-    runs = [replace(s, delay=0.5 if i == 0 else 0.0) for i, s in enumerate(specs(4))]
+    # The first run waits for the last to finish, so completion order differs from spec
+    # order however slowly the pool starts.
+    folder = tmp_path_factory.mktemp("pool")
+    path, last_done = folder / "pool.jsonl", str(folder / "run-3.done")
+    runs = specs(4)
+    runs[0] = replace(runs[0], after=last_done, delay=0.5)
+    runs[3] = replace(runs[3], finished=last_done)
     results = run_sweep(runs, fake_run, ProcessExecutor(2), path, progress=False)
     return results, path
 
