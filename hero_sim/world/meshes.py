@@ -35,7 +35,6 @@ from hero_sim.world.shapes import (
     BUILDERS,
     CollisionPiece,
     axisymmetric,
-    dims,
     plain_can,
     soda_can,
     stable_float,
@@ -160,7 +159,7 @@ def generate(spec: ObjectSpec) -> Geometry:
         inertia[:2] = inertia[:2].mean()
     parts = [(shell_mass, com, inertia)]
     if spec.contents_mass > 0:  # three tennis balls stacked on the axis (thin shells)
-        height, diameter = dims(spec, "height", "diameter")
+        height, diameter = spec.dims("height", "diameter")
         n, h = 3, height * INCH
         r_ball = min(diameter * INCH / 2 - spec.wall * INCH, h / (2 * n))
         m_ball = spec.contents_mass / n

@@ -45,15 +45,6 @@ def stable_float(x: float) -> float:
     return float(f"{x:.10g}") + 0.0
 
 
-def dims(spec: ObjectSpec, *names: str) -> list[float]:
-    """The named dimensions of ``spec`` (inches), each of which its shape requires."""
-    values = [getattr(spec, name) for name in names]
-    missing = [name for name, v in zip(names, values) if v is None]
-    if missing:
-        raise SimulationError(f"object {spec.slug!r} ({spec.shape}) has no {', '.join(missing)}")
-    return values
-
-
 def revolve(profile_in: list[tuple[float, float]], sections: int = SECTIONS):
     """A closed surface of revolution about z from an (r, z) profile in inches."""
     import trimesh
@@ -92,7 +83,7 @@ def cylinder_piece(radius_in: float, z0_in: float, z1_in: float) -> CollisionPie
 
 def cup_profile(spec: ObjectSpec) -> list[tuple[float, float]]:
     """The (r, z) profile in inches of a cup's wall solid, outside then inside."""
-    bottom_d, top_d, h, b = dims(spec, "bottom_diameter", "top_diameter", "height", "bottom")
+    bottom_d, top_d, h, b = spec.dims("bottom_diameter", "top_diameter", "height", "bottom")
     r1, r2 = bottom_d / 2, top_d / 2
     t = spec.wall
     slant = math.atan2(r2 - r1, h)
@@ -105,8 +96,8 @@ def cup(spec: ObjectSpec):
     from trimesh import transformations as tf
 
     verts, faces = revolve(cup_profile(spec))
-    bottom_d, top_d, height, bottom = dims(
-        spec, "bottom_diameter", "top_diameter", "height", "bottom"
+    bottom_d, top_d, height, bottom = spec.dims(
+        "bottom_diameter", "top_diameter", "height", "bottom"
     )
     r1, r2, h = (v * INCH for v in (bottom_d / 2, top_d / 2, height))
     t, b = spec.wall * INCH, bottom * INCH
@@ -178,7 +169,7 @@ def nearest_hull_normal(pieces, direction: np.ndarray) -> np.ndarray:
 
 
 def soda_can(spec: ObjectSpec):
-    diameter, h = dims(spec, "diameter", "height")
+    diameter, h = spec.dims("diameter", "height")
     r = diameter / 2
     lid, neck = 1.065, 0.45  # 202 end (2 2/16 in), neck taper length
     profile = [
@@ -202,7 +193,7 @@ def soda_can(spec: ObjectSpec):
 
 
 def plain_can(spec: ObjectSpec):
-    diameter, h = dims(spec, "diameter", "height")
+    diameter, h = spec.dims("diameter", "height")
     r = diameter / 2
     verts, faces = revolve([(0.0, 0.0), (r, 0.0), (r, h), (0.0, h)])
     return verts, faces, [cylinder_piece(r, 0.0, h)], {}
@@ -210,7 +201,7 @@ def plain_can(spec: ObjectSpec):
 
 def bottle_profile(spec: ObjectSpec) -> tuple[list[tuple[float, float]], float, float, float]:
     """(profile, shoulder start z, neck start z, cap radius) of a soda bottle, inches."""
-    diameter, h = dims(spec, "diameter", "height")
+    diameter, h = spec.dims("diameter", "height")
     r = diameter / 2
     body_top = 0.61 * h
     neck_z = 0.84 * h
@@ -229,7 +220,7 @@ def bottle_profile(spec: ObjectSpec) -> tuple[list[tuple[float, float]], float, 
 
 def bottle(spec: ObjectSpec):
     profile, body_top, neck_z, cap_r = bottle_profile(spec)
-    diameter, height = dims(spec, "diameter", "height")
+    diameter, height = spec.dims("diameter", "height")
     verts, faces = revolve(profile)
     shoulder = [
         (min(r_, diameter / 2 - HULL_INSET), z) for r_, z in profile if body_top <= z <= neck_z
