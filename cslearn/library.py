@@ -532,8 +532,14 @@ def _feature_from_json(d: object) -> Feature:
 
 def majority(library: Library, idx: np.ndarray) -> str | None:
     """The class of a leaf over the examples ``idx``: one seen to work on all of them
-    where there is one (the most common label among those), else the most common label;
-    ties go to the alphabetically first class.
+    where there is one (of those, the alphabetically first that some example was saved
+    as, else the alphabetically first), else the most common label; ties go to the
+    alphabetically first class.
+
+    Among classes that all work, the choice does not count labels: two objects presented
+    in turn, saved under two classes that both work on each, would otherwise flip the
+    leaf at every presentation (the leading label alternates with the tie), and the tree
+    would never settle though no prediction fails.
 
     Alphabetical order is what reproduces section 2.1.1 (object 7 reaches a node whose
     examples are one Ball-Can-Grasp and one Small-Cup-Grasp, and the text says it is
@@ -544,7 +550,8 @@ def majority(library: Library, idx: np.ndarray) -> str | None:
     counts = np.bincount(library.labels[idx], minlength=len(library.classes))
     if library.multiple:
         common = library.common(idx)
-        if common.any():
-            counts = np.where(common, counts, -1)
+        if common.any():  # saved labels first: an example's own class before its others
+            saved = common & (counts > 0)
+            return min(library.classes[k] for k in np.flatnonzero(saved if saved.any() else common))
     top = counts.max()
     return min(library.classes[k] for k in np.flatnonzero(counts == top))

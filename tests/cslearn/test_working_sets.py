@@ -20,6 +20,7 @@ from cslearn import (
     make_learner,
     run_object,
 )
+from cslearn.library import majority
 from cslearn.tree import build_tree, signature
 
 FEATS = [Feature("Height", Kind.NUMERIC, cost=1.0, error=0.2, high=10), Feature("Round")]
@@ -102,3 +103,16 @@ def test_the_set_survives_a_save_and_load(tmp_path):
     back = Library.load(tmp_path / "lib.json", FEATS)
     assert back.examples == lib.examples
     assert np.array_equal(back.works, lib.works)
+
+
+def test_a_leaf_of_classes_that_all_work_does_not_flip_with_the_counts():
+    """Two objects met in turn, each saved under one of two classes that work on both:
+    counting labels would alternate the leaf (Wrap leads, then the tie goes to Grip); the
+    leaf keeps one class once both have been saved, whichever was saved last."""
+    lib = Library(FEATS)
+    leaves = []
+    for k in range(6):
+        label, other = ("Wrap", "Grip") if k % 2 == 0 else ("Grip", "Wrap")
+        lib.add(Example({"Height": 4.8, "Round": True}, label, f"o{k}", works=frozenset({other})))
+        leaves.append(majority(lib, np.arange(len(lib))))
+    assert leaves == ["Wrap"] + ["Grip"] * 5
