@@ -19,6 +19,9 @@ Prints, in one run:
 * unless ``--quick``: overhead vision, a full 72-feature tour, and the moving-cost
   calibration (the tour's moving seconds over the whole catalog and the figure-12 move).
 
+``--kinematics`` instead times the forward kinematics of a batch of robot poses: the numpy
+chain (all poses at once) against ``mj_kinematics`` once per pose.
+
 ``--run SCENARIO`` instead times the run phase of a robot scenario's first cs-id3 run (its
 physics prepared first, as ``tools/bench_robot.py`` does) and counts its procedure
 instances and pings, with the CPU time spent inside them (sensing alone: the run phase
@@ -522,6 +525,49 @@ def against(mode: str, other: str, repeat: int, repeats: int) -> None:
         )
 
 
+def kinematics_figures(repeats: int) -> None:
+    """Posing the robot for ``n`` sonar poses, CPU per batch (median of ``repeats``): the
+    numpy chain (:class:`hero_sim.robot.chain.Chain`, all poses at once) against
+    ``mj_kinematics`` once per pose with the robot geoms and sonar site copied out, as
+    the sensing procedures' batches do, for batch sizes the procedures cast."""
+    import mujoco
+
+    from hero_sim.robot.chain import Chain
+    from hero_sim.robot.clearance import robot_body_ids
+    from hero_sim.world.catalog import get_object
+    from hero_sim.world.scene import World
+
+    world = World(get_object("tumbler-16oz-upright"))
+    robot, m, d = world.robot, world.model, world.data
+    lo, hi = robot.clearance.robot_span
+    chain = Chain(m, robot_body_ids(m), range(lo, hi), [robot.sonar_site])
+    rng = np.random.default_rng(0)
+    print("\nForward kinematics of n robot poses (base, arm, fingers), CPU per batch (median):")
+    for n in (10, 48, 200):
+        rows = np.tile(d.qpos, (n, 1))
+        for adr in robot.base_qposadr + robot.arm_qposadr:
+            rows[:, adr] = rng.uniform(-1.0, 1.0, n)
+        gpos, gmat = np.empty((n, hi - lo, 3)), np.empty((n, hi - lo, 9))
+        site, axis = np.empty((n, 3)), np.empty((n, 3))
+
+        def one_by_one(rows=rows, gpos=gpos, gmat=gmat, site=site, axis=axis):
+            for i, row in enumerate(rows):
+                d.qpos[:] = row
+                mujoco.mj_kinematics(m, d)
+                gpos[i], gmat[i] = d.geom_xpos[lo:hi], d.geom_xmat[lo:hi]
+                site[i], axis[i] = (
+                    d.site_xpos[robot.sonar_site],
+                    d.site_xmat[robot.sonar_site][2::3],
+                )
+
+        _, mj = _times(one_by_one, repeats)
+        _, fk = _times(lambda rows=rows: chain.poses(rows), repeats)
+        print(
+            f"  n = {n:3d}: numpy chain {statistics.median(fk) * 1e6:7.1f} us, "
+            f"mj_kinematics per pose {statistics.median(mj) * 1e6:7.1f} us"
+        )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=20)
@@ -536,6 +582,11 @@ def main() -> None:
         "--whole",
         choices=sorted(COMMANDS),
         help="with --against: whole-process cshero runs (heavy: the sensing-heavy run)",
+    )
+    ap.add_argument(
+        "--kinematics",
+        action="store_true",
+        help="only the forward kinematics of a batch: numpy chain against mj_kinematics",
     )
     ap.add_argument("--run", metavar="SCENARIO", help="only time a robot scenario's run phase")
     ap.add_argument(
@@ -562,6 +613,9 @@ def main() -> None:
     if args.against:
         mode = "procedures" if args.procedures else args.whole
         against(mode, args.against, args.repeat or 3, args.repeats)
+        return
+    if args.kinematics:
+        kinematics_figures(args.repeats)
         return
     if args.procedures:
         if args.json:

@@ -158,22 +158,31 @@ class Clearance:
             (by those pairs); True only says the boxes do not prove it.
         """
         sel = self._robot_sel
-        k, n = xpos.shape[0], len(sel)
-        rot = xmat[:, sel].reshape(k, n, 3, 3)
-        half = (np.abs(rot) @ self._robot_h[:, :, None])[..., 0]
+        k = xpos.shape[0]
+        # Each world box is |R| h about R c; the three products are summed by hand, as
+        # numpy's reductions and stacked matmuls over axes of three are several times
+        # slower (the slack absorbs any different rounding).
+        mat = xmat[:, sel]
+        a = np.abs(mat)
+        h = self._robot_h
+        half = a[..., 0::3] * h[:, 0:1] + a[..., 1::3] * h[:, 1:2] + a[..., 2::3] * h[:, 2:3]
         centre = xpos[:, sel]
         if self._robot_c_any:
-            centre = centre + (rot @ self._robot_c[:, :, None])[..., 0]
+            c = self._robot_c
+            centre = centre + (
+                mat[..., 0::3] * c[:, 0:1] + mat[..., 1::3] * c[:, 1:2] + mat[..., 2::3] * c[:, 2:3]
+            )
         sc, sh, s_lo, s_hi = scene
         # Only a scene box near the box around all of a pose's robot geoms can be near
         # one of them: those (pose, scene geom) candidates are tested geom by geom.
         lo = (centre - half).min(axis=1) - within
         hi = (centre + half).max(axis=1) + within
-        pose, geom = np.nonzero(((s_hi >= lo[:, None, :]) & (s_lo <= hi[:, None, :])).all(axis=2))
+        near = (s_hi >= lo[:, None, :]) & (s_lo <= hi[:, None, :])
+        pose, geom = np.nonzero(near[..., 0] & near[..., 1] & near[..., 2])
         out = np.zeros(k, dtype=bool)
         if len(pose):
-            gap = np.abs(centre[pose] - sc[geom, None]) - half[pose] - sh[geom, None]
-            hit = ((gap < within).all(axis=2) & self._masks[pairs].T[geom]).any(axis=1)
+            gap = np.abs(centre[pose] - sc[geom, None]) - half[pose] - sh[geom, None] < within
+            hit = (gap[..., 0] & gap[..., 1] & gap[..., 2] & self._masks[pairs].T[geom]).any(axis=1)
             out[pose[hit]] = True
         return out
 

@@ -215,19 +215,20 @@ class _Batch:
     def __init__(self, robot, k: int, origin: np.ndarray, direction: np.ndarray):
         self.robot = robot
         d = robot.data
-        self.rg = rg = slice(*robot.clearance.robot_span)
-        self.xpos, self.xmat = d.geom_xpos, d.geom_xmat
-        self.spos, self.smat = d.site_xpos[robot.sonar_site], d.site_xmat[robot.sonar_site]
+        rg = slice(*robot.clearance.robot_span)
+        # Views into data, made once: MuJoCo's arrays stay where they are, and making a
+        # view costs as much as the copy from it.
+        self.xpos, self.xmat = d.geom_xpos[rg], d.geom_xmat[rg]
+        self.spos, self.saxis = d.site_xpos[robot.sonar_site], d.site_xmat[robot.sonar_site][2::3]
         self.gpos = np.empty((k, rg.stop - rg.start, 3))
         self.gmat = np.empty((k, rg.stop - rg.start, 9))
         self.origin, self.direction = origin, direction
 
     def keep(self, i: int, site: bool = True) -> None:
         """Keep the current kinematics as pose ``i`` (the sonar site's too, if ``site``)."""
-        rg = self.rg
-        self.gpos[i], self.gmat[i] = self.xpos[rg], self.xmat[rg]
+        self.gpos[i], self.gmat[i] = self.xpos, self.xmat
         if site:
-            self.origin[i], self.direction[i] = self.spos, self.smat[2::3]
+            self.origin[i], self.direction[i] = self.spos, self.saxis
 
     def pose_all(self, poses: list, site: bool) -> None:
         """Put the robot in each of ``poses`` (:func:`solve_line`'s) and keep it."""
