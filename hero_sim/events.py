@@ -113,6 +113,10 @@ class GraspAttempted:
     success: bool
     cause: str
     cost: float
+    # The true offset (mm) of the gripper's centre line from the object's when the
+    # fingers closed; None for a verdict that executed nothing, or fingers that never
+    # closed.
+    centre_error_mm: float | None = None
 
 
 @dataclass(frozen=True)

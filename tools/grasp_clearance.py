@@ -42,7 +42,7 @@ def trials_of(diameter_in: float, trials: int, seed: int):
         held += out.success
         if out.cause is not None:
             causes[out.cause] = causes.get(out.cause, 0) + 1
-        if out.cause not in ("pushed", "jam"):
+        if out.centre_error_mm is not None:  # the fingers closed
             errors.append(out.centre_error_mm)
     return held, errors, causes
 

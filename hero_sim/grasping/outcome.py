@@ -38,7 +38,8 @@ class GraspOutcome:
             the end and the hand rose (its joints); compare with ``success``.
         centre_error_mm: the true horizontal offset, across the approach, of the pinch
             site (the gripper's centre line) from the object's centre when the fingers
-            start to close: what the wrist sonar's centring left.
+            start to close: what the wrist sonar's centring left (None when the attempt
+            ended before the fingers closed: ``pushed``, ``jam``).
         wall_load_n: the largest sustained load of one finger on the object's wall
             (normal plus friction force, low-passed; :mod:`hero_sim.grasping.crush`).
         wall_yield_n: the load at which this attempt's wall gives.
@@ -66,7 +67,7 @@ class GraspOutcome:
     pushed_deg: float = 0.0
     fingers: tuple[bool, bool] = (False, False)
     perceived: bool = False
-    centre_error_mm: float = 0.0
+    centre_error_mm: float | None = None
     wall_load_n: float = 0.0
     wall_yield_n: float = 0.0
 

@@ -53,7 +53,9 @@ class Verdicts:
         self.run, self.procedure, self.theta_deg, self.grip = run, procedure, theta_deg, grip
         self.wall_yield = wall_yield
         self.pushed = (0.0, 0.0)  # how far (mm, deg) the object moved before the closing
-        self.centre_error_mm = 0.0  # the hand's true offset from the object's centre
+        # The hand's true offset from the object's centre when the fingers close (None
+        # until they do).
+        self.centre_error_mm: float | None = None
 
     def crushed(self) -> bool:
         """A finger's sustained load on the wall has exceeded its yield force."""

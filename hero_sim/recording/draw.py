@@ -162,6 +162,8 @@ def grasp_text(e: ev.GraspAttempted) -> tuple[str, str]:
     """The level and the line of a grasp attempt."""
     outcome = "success" if e.success else "failure"
     line = f"grasp {e.label}: {outcome} ({e.cause}), cost {e.cost:.1f} s"
+    if e.centre_error_mm is not None:
+        line += f", hand centred {e.centre_error_mm:.1f} mm off the object's centre"
     return "INFO" if e.success else "WARN", line
 
 

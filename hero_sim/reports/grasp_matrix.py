@@ -151,7 +151,7 @@ def attempt_record(o, theta, trial: int, placement) -> dict:
         "pad_forces_n": [round(f, 2) for f in o.pad_forces_n],
         "pushed_mm": round(o.pushed_mm, 2),
         "perceived": bool(o.perceived),
-        "centre_error_mm": round(o.centre_error_mm, 2),
+        "centre_error_mm": None if o.centre_error_mm is None else round(o.centre_error_mm, 2),
         "wall_load_n": round(o.wall_load_n, 2),
         "placement": [round(float(v), 5) for v in placement],
     }

@@ -41,6 +41,11 @@ from hero_sim.task.moving import Navigator
 from hero_sim.units import in_to_m
 
 
+def centre_mm(value: float | None) -> float | None:
+    """A centring error (mm) as the grasp log writes it: to 0.01 mm, None kept."""
+    return None if value is None else round(float(value), 2)
+
+
 def _matching(features: Sequence[Feature], a: dict, b: dict) -> bool:
     """Two descriptions match: at least one feature both measured, and every such
     feature agrees within its expected error."""
@@ -138,6 +143,8 @@ class Attempts:
             "cause": rec.cause,
             "seconds": seconds,
             "saved_as": saved,
+            # Where the fingers closed: the gripper's centre line off the object's (mm).
+            "centre_error_mm": centre_mm(rec.centre_error_mm),
         }
         if verifying:
             entry["verifying"] = NO_GRAB
@@ -153,7 +160,16 @@ class Attempts:
                 entry["left_at"]["lost"] = True
         self.log.append(entry)
         if env.observer is not None:
-            env.observer(ev.GraspAttempted(env.clock, label, rec.success, rec.cause, seconds))
+            env.observer(
+                ev.GraspAttempted(
+                    env.clock,
+                    label,
+                    rec.success,
+                    rec.cause,
+                    seconds,
+                    centre_error_mm=centre_mm(rec.centre_error_mm),
+                )
+            )
         return rec.success, rec.cause, seconds, saved
 
     def _next_error(self) -> ExecutionError:

@@ -240,7 +240,9 @@ class RobotEnvironment:
                 f"'cshero grasp-matrix --objects {slug}' to see it alone. Finished runs "
                 f"are kept (--resume continues the sweep)"
             )
-        return GraspRecord(success=bool(out.success), cause=out.cause or "")
+        return GraspRecord(
+            success=bool(out.success), cause=out.cause or "", centre_error_mm=out.centre_error_mm
+        )
 
     def _referee_grasp(
         self,

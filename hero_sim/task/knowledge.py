@@ -38,10 +38,26 @@ class WorldState:
 
 @dataclass
 class GraspRecord:
-    """One grasp simulation's outcome, as memoised."""
+    """One grasp simulation's outcome, as memoised.
+
+    Attributes:
+        success, cause: the referee's verdict (``cause`` empty on success).
+        centre_error_mm: the true offset of the gripper's centre line from the object's
+            when the fingers closed (:attr:`GraspOutcome.centre_error_mm
+            <hero_sim.grasping.outcome.GraspOutcome.centre_error_mm>`); None when the
+            attempt ended before they closed.
+    """
 
     success: bool
     cause: str
+    centre_error_mm: float | None = None
+
+
+def _grasp_record(row: list) -> GraspRecord:
+    """A :class:`GraspRecord` from its JSON row ``[procedure, approach, success, cause,
+    centre error]`` (rows written without the centre error read it as None)."""
+    error = row[4] if len(row) > 4 else None
+    return GraspRecord(bool(row[2]), str(row[3]), None if error is None else float(error))
 
 
 @dataclass
@@ -94,7 +110,9 @@ class ObjectKnowledge:
             "support_deg": self.support_deg.tolist(),
             "support_m": self.support_m.tolist(),
             "sensed": self.sensed,
-            "grasps": [[p, t, g.success, g.cause] for (p, t), g in self.grasps.items()],
+            "grasps": [
+                [p, t, g.success, g.cause, g.centre_error_mm] for (p, t), g in self.grasps.items()
+            ],
             "round": self.round,
         }
 
@@ -107,7 +125,7 @@ class ObjectKnowledge:
             support_deg=np.asarray(d["support_deg"], float),
             support_m=np.asarray(d["support_m"], float),
             sensed={k: dict(v) for k, v in d["sensed"].items()},
-            grasps={(p, int(t)): GraspRecord(bool(ok), str(c)) for p, t, ok, c in d["grasps"]},
+            grasps={(g[0], int(g[1])): _grasp_record(g) for g in d["grasps"]},
             round=bool(d.get("round", False)),
         )
 

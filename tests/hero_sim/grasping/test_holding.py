@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from hero_sim.grasping import attempt as attempt_module
+from hero_sim.grasping import controllers
 from hero_sim.grasping.controllers import run_grasp
 from hero_sim.grasping.crush import WallLoad, yield_force
 from hero_sim.grasping.noise import ExecutionError, GraspNoise
@@ -77,6 +78,47 @@ def test_centring_takes_out_most_of_the_base_error(yaw):
     assert noisy.centre_error_mm < 5.0, noisy
 
 
+def _centring_off(_scanner, sighting, _theta, _height):
+    """A stand-in for the sonar's centring that keeps vision's centre as it is."""
+    return sighting, 0.0
+
+
+@pytest.mark.parametrize("lateral_mm, along_mm", [(7.0, 4.0), (-5.0, -3.0), (0.0, 6.0)])
+def test_centre_error_is_the_true_offset_of_the_hand(monkeypatch, lateral_mm, along_mm):
+    """With the sonar's centring switched off, the base standing off where it believes by
+    a known amount puts the hand that far off the object's centre line: the attempt's
+    centre_error_mm is the offset across the approach (the part along it does not count),
+    to within what noise-free vision and the arm's servos leave (under 1 mm)."""
+    box = user(name="block", shape="box", size=[2.0, 2.6, 2.2], mass=0.1)
+    referee = Referee(user_objects=[box], placement=(0.02, -0.03, 13.0))
+    sighting = referee.sighting(box)
+    theta = 90.0
+    u = sighting.direction(theta)
+    heading = np.arctan2(-u[1], -u[0])
+    lateral = np.array([-np.sin(heading), np.cos(heading)])
+    dx, dy = (lateral_mm * lateral + along_mm * u) / 1000.0
+    error = ExecutionError(base=(float(dx), float(dy), 0.0))
+    monkeypatch.setattr(controllers, "centre_on_object", _centring_off)
+    out = referee.attempt(box, "Front-Wrap", theta, placement=referee.placement, error=error)
+    assert out.centre_error_mm is not None, out
+    assert out.centre_error_mm == pytest.approx(abs(lateral_mm), abs=1.0), out
+    monkeypatch.undo()
+    fresh = Referee(user_objects=[box], placement=referee.placement)  # (not the memo's)
+    centred = fresh.attempt(box, "Front-Wrap", theta, placement=fresh.placement, error=error)
+    # The sonar's centring takes most of a large offset out (0.3 in scan steps).
+    if abs(lateral_mm) > 5.0:
+        assert centred.centre_error_mm < abs(lateral_mm) - 2.0, centred
+
+
+def test_an_attempt_that_never_closes_has_no_centre_error():
+    """A box wider than the opening is pushed before the fingers close: no centring error
+    is reported for it (there was no closing to measure it at)."""
+    wide = user(name="wide-box", shape="box", size=[5.0, 5.0, 3.0], mass=0.3)
+    out = Referee(user_objects=[wide]).attempt(wide, "Front-Wrap", 0.0)
+    assert not out.success and out.cause in ("pushed", "jam"), out
+    assert out.centre_error_mm is None
+
+
 def test_the_scans_carry_the_sonar_noise_of_their_seed():
     """Seeded scans repeat exactly; another seed reads differently; no seed is the
     ideal beam, which reads the same every time."""
@@ -110,7 +152,7 @@ def test_success_falls_as_clearance_runs_out():
     soda = trials(can(2.6), "Front-Wrap", 20, seed=5)
     assert sum(o.success for o in soda) >= 18
     assert sum(o.success for o in tight) <= 15
-    assert all(o.centre_error_mm < 8.0 for o in soda)
+    assert all(o.centre_error_mm < 8.0 for o in soda if o.centre_error_mm is not None)
 
 
 # ------------------------------------------------------------------ holding

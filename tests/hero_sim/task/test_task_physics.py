@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+from hero_sim.grasping.referee import Referee
 from hero_sim.task.environment import RobotEnvironment
 from hero_sim.task.probe import RobotProbe
 from hero_sim.task.variation import Variation
@@ -60,6 +61,29 @@ def test_where_nothing_varies_each_grasp_is_simulated_once():
     for i in range(3):
         probe(env, "soda-can-upright", i).attempt("Front-Wrap@6in,0deg")
     assert env.grasps_simulated == 1
+
+
+def test_the_grasp_log_carries_the_centring_error_of_each_attempt():
+    """Each executed attempt's log entry carries the true offset of the gripper's centre
+    line from the object's where the fingers closed: the referee's figure for the same
+    attempt, to 0.01 mm."""
+    env = env_for(["soda-can-upright"])
+    p = probe(env, "soda-can-upright")
+    p.attempt("Front-Wrap@6in,90deg")
+    entry = p.grasp_log[0]
+    same = Referee(placement=env.placement).attempt("soda-can-upright", "Front-Wrap", 90)
+    assert same.centre_error_mm is not None
+    assert entry["centre_error_mm"] == pytest.approx(round(same.centre_error_mm, 2), abs=0.011)
+    # With execution noise each attempt is live, and the entry carries its own figure.
+    noisy = env_for(["soda-can-upright"], execution_noise=True)
+    q = probe(noisy, "soda-can-upright", 3)
+    q.attempt("Front-Wrap@6in,0deg")
+    figure = q.grasp_log[0]["centre_error_mm"]
+    assert figure is None or 0.0 <= figure < 10.0
+    # A verdict that executed nothing has no such figure.
+    told = probe(env_for(["soda-can-upright"], no_grab="teacher"), "soda-can-upright")
+    told.attempt("No-Grab")
+    assert "centre_error_mm" not in told.grasp_log[-1]
 
 
 def test_the_saved_class_is_the_approach_used_or_star_for_a_round_footprint():
