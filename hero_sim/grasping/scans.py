@@ -26,7 +26,7 @@ blurred by the beam's footprint.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -43,6 +43,8 @@ SCAN_STANDOFF = SCAN_STANDOFF_IN * INCH  # m: the scans run this far above the o
 FLOOR_GATE = FLOOR_GATE_IN * INCH  # m: a return this far above the floor is the object
 LOOK_STEP = SURVEY_STEP_IN * INCH  # m between the first look's pings (1 in)
 CENTRE_MARGIN = 0.05  # m beyond vision's silhouette that a scan looks
+EDGE_TOLERANCE = 0.003  # m below the highest return that still counts as the top's edge
+EDGE_SIGMAS = 3.0  # ... plus this many sigmas of the sonar's range accuracy there
 _DOWN = np.array([0.0, 0.0, -1.0])
 
 
@@ -56,11 +58,15 @@ class Profile:
             no return).
         footprint: the beam's footprint radius at each return's range (m; 0 for none):
             a return at ``s`` may come from anywhere that far from it.
+        range_sigma: the sonar's range accuracy at each return's range (m, one sigma:
+            the data sheet's figure the beam model draws its range error from; 0 for
+            none, and for the ideal beam, whose ranges are exact). Empty: 0 everywhere.
     """
 
     s: np.ndarray
     z: np.ndarray
     footprint: np.ndarray
+    range_sigma: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @property
     def top(self) -> float:
@@ -71,15 +77,21 @@ class Profile:
         """``(height, s)`` of the top's front edge within ``window`` inside ``near``.
 
         The height is the highest return in that band; ``s`` the outermost point that
-        comes within 3 mm of it, brought back by the beam's footprint there (the beam
-        hears an edge before its axis is over it).
+        comes within :data:`EDGE_TOLERANCE` of it -- widened by the sonar's range
+        accuracy (:data:`EDGE_SIGMAS` sigmas), since the highest of several noisy returns
+        off one flat top reads high, and a margin of a few millimetres would then leave
+        the top's outer returns out and put the edge deep inside the object -- brought
+        back by the beam's footprint there (the beam hears an edge before its axis is
+        over it).
         """
         reach = float(self.footprint.max()) + PROFILE_STEP
         band = (self.s >= near - window) & (self.s <= near + reach)
         if not band.any():
             return 0.0, near
         height = float(self.z[band].max())
-        at_top = np.flatnonzero(band & (self.z >= height - 0.003))
+        highest = int(np.flatnonzero(band)[np.argmax(self.z[band])])
+        sigma = float(self.range_sigma[highest]) if len(self.range_sigma) else 0.0
+        at_top = np.flatnonzero(band & (self.z >= height - EDGE_TOLERANCE - EDGE_SIGMAS * sigma))
         outer = int(at_top[np.argmax(self.s[at_top])])
         return height, float(self.s[outer] - self.footprint[outer])
 
@@ -213,7 +225,15 @@ def sonar_profile(
     side = np.array([u[0], u[1], 0.0])
     heights, footprints = scanner.line(_on_line(sighting, theta_deg, s, offset), height, side)
     z = np.maximum(np.nan_to_num(heights, nan=0.0), 0.0)
-    return Profile(s=s, z=z, footprint=np.where(np.isnan(heights), 0.0, footprints))
+    footprint = np.where(np.isnan(heights), 0.0, footprints)
+    sigma = np.zeros_like(footprint)
+    if scanner.rng is not None:  # the ideal beam (no noise seed) reads exact ranges
+        beam = scanner.beam
+        ranges = footprint / scanner.tan_half
+        sigma = np.where(
+            footprint > 0.0, beam.range_noise_frac * ranges + beam.range_noise_in * INCH, 0.0
+        )
+    return Profile(s=s, z=z, footprint=footprint, range_sigma=sigma)
 
 
 @dataclass(frozen=True)
