@@ -9,7 +9,7 @@ but the new one does not contributes 0 to the lower bound and 1 to the upper bou
 
 from __future__ import annotations
 
-from collections.abc import Collection, Hashable, Mapping
+from collections.abc import Hashable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -41,56 +41,6 @@ def distances(library: Library, idx: IntArray, values: Mapping[str, Value]) -> D
     return Distances(
         idx=idx, now=shared + 0.25 * n_missing, low=shared, high=shared + n_missing, missing=missing
     )
-
-
-class IncrementalDistances:
-    """:func:`distances` for every saved example, updated feature by feature.
-
-    CS-IBL asks for distances after every measurement; recomputing them over the whole
-    library each time costs O(examples x known features) per step.
-    """
-
-    def __init__(self, library: Library):
-        self.library = library
-        self.known: set[str] = set()
-        self.shared = np.zeros(len(library))
-        self.n_missing = (library.codes >= 0).sum(axis=1).astype(float)
-        self.known_mask = np.zeros(len(library.features), bool)
-        self.gone: BoolArray | None = None  # unavailable on the new object
-
-    def update(self, values: Mapping[str, Value]) -> None:
-        lib = self.library
-        for name, value in values.items():
-            if name in self.known or name not in lib.index:
-                continue
-            self.known.add(name)
-            j = lib.index[name]
-            self.known_mask[j] = True
-            self.shared += lib.column_difference(name, value) ** 2
-            self.n_missing -= lib.codes[:, j] >= 0
-
-    def view(self, idx: IntArray) -> Distances:
-        """Squared distances of the examples ``idx``; ``missing`` is computed lazily by rows."""
-        shared, nm = self.shared[idx], self.n_missing[idx]
-        return Distances(
-            idx=idx, now=shared + 0.25 * nm, low=shared, high=shared + nm, missing=None
-        )
-
-    def missing_rows(self, rows: IntArray) -> BoolArray:
-        """Bool (len(rows) x features): known in the example, not in the new one, and not
-        unavailable on it (see :meth:`unavailable`)."""
-        out: BoolArray = (self.library.codes[rows] >= 0) & ~self.known_mask[None, :]
-        if self.gone is not None:
-            out &= ~self.gone[None, :]
-        return out
-
-    def unavailable(self, names: Collection[str]) -> None:
-        """Features the new object cannot be measured for: never missing, so never chosen
-        (their distance terms stay those of unknowns)."""
-        lib = self.library
-        if names:
-            self.gone = np.zeros(len(lib.features), bool)
-            self.gone[[lib.index[n] for n in names if n in lib.index]] = True
 
 
 def nearest_class(library: Library, idx: IntArray, dist: FloatArray) -> str | None:
