@@ -140,7 +140,7 @@ class Clearance:
         half = np.einsum("nij,nj->ni", np.abs(rot), self._scene_h)
         return centre, half, centre - half, centre + half
 
-    def close(self, xpos, xmat, scene, within: float, pairs: str = "clearance") -> np.ndarray:
+    def close(self, xpos, xmat, scene, within, pairs="clearance") -> np.ndarray:
         """For each of ``k`` robot poses, whether some robot-scene pair's bounding boxes
         come within ``within`` (m) of each other on every axis.
 
@@ -149,9 +149,11 @@ class Clearance:
                 ``robot_span[0]`` to ``robot_span[1] - 1`` (those of :attr:`robot_geoms`
                 are read; a slice of ``data.geom_xpos`` and ``geom_xmat``).
             scene: :meth:`scene_boxes`.
-            within: the distance asked about; 0 asks whether boxes overlap.
+            within: the distance asked about; 0 asks whether boxes overlap. A (k,)
+                array asks each pose its own (planned and taken poses in one test).
             pairs: ``"clearance"`` (the pairs :meth:`distance` measures) or
-                ``"contact"`` (every pair ``mj_collision`` may report).
+                ``"contact"`` (every pair ``mj_collision`` may report); a (k,) bool
+                array: ``"contact"`` for the poses where True, ``"clearance"`` elsewhere.
 
         Returns:
             (k,) bool. False proves the pose is farther than ``within`` from the scene
@@ -175,14 +177,25 @@ class Clearance:
         sc, sh, s_lo, s_hi = scene
         # Only a scene box near the box around all of a pose's robot geoms can be near
         # one of them: those (pose, scene geom) candidates are tested geom by geom.
-        lo = (centre - half).min(axis=1) - within
-        hi = (centre + half).max(axis=1) + within
+        w = np.asarray(within, dtype=float)
+        if w.ndim:
+            w = w[:, None]
+        lo = (centre - half).min(axis=1) - w
+        hi = (centre + half).max(axis=1) + w
         near = (s_hi >= lo[:, None, :]) & (s_lo <= hi[:, None, :])
         pose, geom = np.nonzero(near[..., 0] & near[..., 1] & near[..., 2])
         out = np.zeros(k, dtype=bool)
         if len(pose):
-            gap = np.abs(centre[pose] - sc[geom, None]) - half[pose] - sh[geom, None] < within
-            hit = (gap[..., 0] & gap[..., 1] & gap[..., 2] & self._masks[pairs].T[geom]).any(axis=1)
+            reach = w[pose, :, None] if w.ndim else w
+            gap = np.abs(centre[pose] - sc[geom, None]) - half[pose] - sh[geom, None] < reach
+            if isinstance(pairs, str):
+                mask = self._masks[pairs].T[geom]
+            else:
+                contact = np.asarray(pairs, dtype=bool)[pose, None]
+                mask = np.where(
+                    contact, self._masks["contact"].T[geom], self._masks["clearance"].T[geom]
+                )
+            hit = (gap[..., 0] & gap[..., 1] & gap[..., 2] & mask).any(axis=1)
             out[pose[hit]] = True
         return out
 

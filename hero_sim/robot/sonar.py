@@ -190,22 +190,56 @@ def sonar_poses(robot, origins, directions, heading: float | None = None, target
             depth[i] = robot.contact_depth() if ok[i] else 0.0
         return ok, origin, direction, depth
     poses = solve_line(robot, origins, aims, None)
-    batch = _Batch(robot, k, origin, direction)
-    batch.pose_all(poses, site=targets is None)  # else the pose taken replaces the planned one
     cl = robot.clearance
-    if scene is None:
-        scene = cl.scene_boxes(robot.data)
-    near = cl.close(batch.gpos, batch.gmat, scene, robot.margin + SLACK_M, "clearance")
-    _search(robot, batch, poses, near, origins, dirs, heading)
-    for i in range(k):
-        ok[i] = poses[i][0]
-    if targets is not None:
-        _take(robot, batch, poses, ok, targets, aims)
-    touching = ok & cl.close(batch.gpos, batch.gmat, scene, SLACK_M, "contact")
+    if targets is None:
+        batch = _Batch(robot, k, origin, direction)
+        batch.pose_all(poses, site=True)
+        if scene is None:
+            scene = cl.scene_boxes(robot.data)
+        near = cl.close(batch.gpos, batch.gmat, scene, robot.margin + SLACK_M, "clearance")
+        _search(robot, batch, poses, near, origins, dirs, heading)
+        ok[:] = [p[0] for p in poses]
+        touching = ok & cl.close(batch.gpos, batch.gmat, scene, SLACK_M, "contact")
+    else:
+        batch = _Batch(robot, 2 * k, origin, direction)
+        touching = _planned_and_taken(
+            robot, batch, poses, ok, origins, dirs, heading, targets, aims, scene
+        )
+        origin[~ok], direction[~ok] = 0.0, 0.0  # as if never taken, as before
     for j in np.flatnonzero(touching).tolist():
         put(robot, poses[j][2], poses[j][3])
         depth[j] = robot.contact_depth()
+    if targets is not None and not touching.any() and ok.any():
+        j = int(np.flatnonzero(ok)[-1])  # the robot is left in the last pose taken
+        put(robot, poses[j][2], poses[j][3])
     return ok, origin, direction, depth
+
+
+def _planned_and_taken(robot, batch, poses, ok, origins, dirs, heading, targets, aims, scene):
+    """:func:`sonar_poses` with the arm's error: every pose planned, and taken from its
+    first wrist reach where that reaches, before one box test of both (the planned
+    poses' margin, the taken poses' contact); the poses planned again by the full search
+    are then taken again. Fills ``ok`` and ``poses`` (with the poses taken) and the
+    sonar's origins and axes (``batch``: rows for both); returns which taken poses'
+    boxes touch the scene."""
+    k = len(poses)
+    cl = robot.clearance
+    batch.pose_all(poses, site=False)
+    if scene is None:
+        scene = cl.scene_boxes(robot.data)
+    first = np.array([p[0] for p in poses])
+    _take(robot, batch, poses, first, targets, aims, row=k)
+    within = np.r_[np.full(k, robot.margin + SLACK_M), np.full(k, SLACK_M)]
+    hits = cl.close(batch.gpos, batch.gmat, scene, within, np.arange(2 * k) >= k)
+    near, touch = hits[:k], hits[k:]
+    _search(robot, batch, poses, near, origins, dirs, heading)
+    ok[:] = [p[0] for p in poses]
+    again = ok & (near | ~first)
+    if again.any():
+        _take(robot, batch, poses, again, targets, aims, row=k)
+        rows = k + np.flatnonzero(again)
+        touch[again] = cl.close(batch.gpos[rows], batch.gmat[rows], scene, SLACK_M, "contact")
+    return ok & touch
 
 
 class _Batch:
@@ -224,9 +258,10 @@ class _Batch:
         self.gmat = np.empty((k, rg.stop - rg.start, 9))
         self.origin, self.direction = origin, direction
 
-    def keep(self, i: int, site: bool = True) -> None:
-        """Keep the current kinematics as pose ``i`` (the sonar site's too, if ``site``)."""
-        self.gpos[i], self.gmat[i] = self.xpos, self.xmat
+    def keep(self, i: int, site: bool = True, row: int = 0) -> None:
+        """Keep the current kinematics as pose ``i`` (the sonar site's too, if ``site``),
+        its geoms in row ``row + i``."""
+        self.gpos[row + i], self.gmat[row + i] = self.xpos, self.xmat
         if site:
             self.origin[i], self.direction[i] = self.spos, self.saxis
 
@@ -264,9 +299,10 @@ def _search(robot, batch: _Batch, poses: list, near, origins, dirs, heading) -> 
         batch.keep(i)
 
 
-def _take(robot, batch: _Batch, poses: list, ok: np.ndarray, targets, aims: list) -> None:
+def _take(robot, batch: _Batch, poses: list, ok: np.ndarray, targets, aims: list, row: int = 0):
     """The poses the arm really takes at ``targets`` from each possible pose's planned
-    wrist reach, kept in ``batch`` and ``poses`` in place of the planned ones."""
+    wrist reach (``ok``: the poses to take), kept in ``batch`` (their geoms from row
+    ``row`` on) and in ``poses`` in place of the planned ones."""
     m, d, qpos = robot.model, robot.data, robot.data.qpos
     (b0, b1, b2), (a0, a1, a2, a3, a4) = robot.base_qposadr, robot.arm_qposadr
     taken = np.flatnonzero(ok).tolist()
@@ -278,7 +314,7 @@ def _take(robot, batch: _Batch, poses: list, ok: np.ndarray, targets, aims: list
         q1, q2, q3 = q
         qpos[b0], qpos[b1], qpos[b2], qpos[a1], qpos[a2], qpos[a3] = bx, by, byaw, q1, q2, q3
         mujoco.mj_kinematics(m, d)
-        batch.keep(i)
+        batch.keep(i, True, row)
         poses[i][2:4] = base, q
 
 
