@@ -7,7 +7,8 @@ mm; a can the fingertips met has been pushed toward the middle by then).
 
 Then the sonar's own centring error, from the cans with clearance to spare (at least
 :data:`UNTOUCHED_MM` per side, where nothing touches the can before the fingers close):
-its median and 95th percentile, and per diameter the share of those errors below the
+its median and 95th percentile (attempts where the can moved less than :data:`STILL_MM`
+before the fingers closed), and per diameter the share of those errors below the
 clearance -- the share of trials whose fingertips pass the can untouched. A trial whose
 fingertip meets the can may still be held when the can slides aside less than the 10 mm
 that counts as ``pushed``.
@@ -29,6 +30,7 @@ from hero_sim.world.catalog import object_from_table
 
 DIAMETERS_IN = (2.6, 2.8, 3.0, 3.2, 3.3, 3.4, 3.42, 3.43, 3.45, 3.48, 3.5, 3.6)
 UNTOUCHED_MM = 5.0  # clearance per side (mm) from which the centring error is the sonar's
+STILL_MM = 0.5  # a can that moved less than this before the fingers closed was not pushed
 
 
 def can(diameter_in: float):
@@ -54,7 +56,7 @@ def trials_of(diameter_in: float, trials: int, seed: int):
             causes[out.cause] = causes.get(out.cause, 0) + 1
         if out.centre_error_mm is not None:  # the fingers closed
             errors.append(out.centre_error_mm)
-            if out.pushed_mm == 0.0:
+            if out.pushed_mm < STILL_MM:
                 clean.append(out.centre_error_mm)
     return held, errors, causes, clean
 
@@ -94,7 +96,7 @@ def main(argv=None) -> None:
     e = np.asarray(sonar)
     print(
         f"the sonar's centring error ({len(e)} attempts on cans with at least "
-        f"{UNTOUCHED_MM:g} mm per side, nothing pushed): median {np.median(e):.2f} mm, "
+        f"{UNTOUCHED_MM:g} mm per side, none moved {STILL_MM:g} mm): median {np.median(e):.2f} mm, "
         f"95th percentile {np.percentile(e, 95):.2f} mm, worst {e.max():.2f} mm"
     )
     print("share of those errors below the clearance (fingertips pass untouched):")
