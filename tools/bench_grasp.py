@@ -10,7 +10,7 @@ For a few representative attempts it prints, in the same run and on the same mod
   ``mujoco.rollout`` doing the same in C;
 * the controller's rate as a percentage of the bare loop's (target: at least 50 %).
 
-It prints the median wall time of one attempt (target: at most 0.2 s), and its CPU time
+It prints the median wall time of one attempt (target: at most 0.1 s), and its CPU time
 (which other jobs on the machine do not inflate). Then it times the
 unperturbed grasp matrix (27 objects x 5 procedures x 4 approaches, plus overhead vision
 per object) and prints the mean wall time per attempt. The perturbed matrix's time is
@@ -182,7 +182,7 @@ def bench_cases(repeat: int) -> None:
     )
     print(
         f"one grasp attempt, median wall time over the cases: "
-        f"{statistics.median(medians):.3f} s (target <= 0.2 s); CPU time "
+        f"{statistics.median(medians):.3f} s (target <= 0.1 s); CPU time "
         f"{statistics.median(cpu_medians):.3f} s; mean over the cases "
         f"{statistics.mean(medians):.3f} s wall, {statistics.mean(cpu_medians):.3f} s CPU"
     )
