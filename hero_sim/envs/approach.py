@@ -25,7 +25,10 @@ Spaces (``F`` = 72 position-dependent features, ``C`` = 26 grasp classes):
   agents use it to replay the built-in runs exactly.
 * ``info``: ``action_mask`` (F + C,) int8 (features already known and classes already
   failed are masked), ``costs`` (F,) what each feature would cost now (0 if known),
-  ``object``, and after an attempt ``label``, ``success``, ``cause``, ``seconds``.
+  ``object``, and after an attempt ``label``, ``success``, ``cause``, ``seconds`` and
+  ``centre_error_mm`` (the grasp log's figure of the one grasp the step executed: the
+  gripper's centre line off the object's where the fingers closed; None when the step
+  executed no grasp or several, or the fingers never closed).
 
 No-Grab is judged as the scenario's ``no_grab`` key defines it (``hero_sim.task.probe``):
 by default the robot pays for the verdict in attempts -- it executes every grasp class not
@@ -195,7 +198,9 @@ class ApproachRecognizeEnv(gym.Env):
             seconds, reward = float(m.cost), -float(m.cost)
         elif a < n_f + n_c:
             label = self.class_labels[a - n_f]
+            logged = len(self.probe.grasp_log)
             att = self.probe.attempt(label)
+            added = self.probe.grasp_log[logged:]
             seconds = float(att.cost)
             reward = -seconds
             if att.success:
@@ -212,6 +217,9 @@ class ApproachRecognizeEnv(gym.Env):
                 "success": bool(att.success),
                 "cause": att.cause,
                 "seconds": seconds,
+                # The one grasp this step executed: where its fingers closed, the gripper's
+                # centre line off the object's (mm); None for none or several (No-Grab).
+                "centre_error_mm": (added[0].get("centre_error_mm") if len(added) == 1 else None),
             }
         else:  # finish, after a success in debrief mode
             terminated = True

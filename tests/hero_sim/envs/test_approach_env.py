@@ -76,10 +76,22 @@ def test_mask_cost_and_reward_follow_the_card(env):
     assert not info["success"] and not term
     assert reward == pytest.approx(-(info["seconds"] + base.error_cost))
     assert not info["action_mask"][no_grab]
+    assert info["centre_error_mm"] is None  # No-Grab executed several grasps
     wrap = n_f + base.class_labels.index("Front-Wrap@6in,0deg")
     obs, reward, term, trunc, info = env.step(wrap)
     # Verifying No-Grab tried Front-Wrap and picked the can up: it succeeds at no more cost.
     assert info["success"] and term and reward == pytest.approx(-info["seconds"])
+    assert info["centre_error_mm"] is None  # nothing executed in this step
+
+
+def test_an_executed_grasp_reports_where_the_hand_closed(env):
+    env.reset(seed=3, options={"object": "soda-can-upright"})
+    base = env.unwrapped
+    wrap = len(base.features) + base.class_labels.index("Front-Wrap@6in,0deg")
+    info = env.step(wrap)[-1]
+    assert info["success"]
+    assert info["centre_error_mm"] == base.probe.grasp_log[-1]["centre_error_mm"]
+    assert 0.0 <= info["centre_error_mm"] < 10.0
 
 
 def test_info_costs_are_each_features_own_price(env):
