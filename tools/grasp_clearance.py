@@ -13,7 +13,9 @@ clearance -- the share of trials whose fingertips pass the can untouched. A tria
 fingertip meets the can may still be held when the can slides aside less than the 10 mm
 that counts as ``pushed``.
 
-Usage: ``python tools/grasp_clearance.py [--trials N] [--seed S] [--diameters a,b,...]``
+Usage: ``python tools/grasp_clearance.py [--trials N] [--seed S] [--diameters a,b,...]
+[--mass KG]`` (``--mass``: every can weighs that much, e.g. 0.37 for a full soda can;
+default the aluminium can's own thin-wall mass)
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ import argparse
 
 import numpy as np
 
+from hero_sim.errors import ScenarioError
 from hero_sim.grasping.noise import GraspNoise
 from hero_sim.grasping.referee import Referee
 from hero_sim.grasping.table5 import APPROACHES
@@ -33,17 +36,20 @@ UNTOUCHED_MM = 5.0  # clearance per side (mm) from which the centring error is t
 STILL_MM = 0.5  # a can that moved less than this before the fingers closed was not pushed
 
 
-def can(diameter_in: float):
-    """A user can (aluminium, default wall and mass) of that diameter, 4.8 in tall."""
-    table = {"name": f"can-{diameter_in:.2f}in", "shape": "can", "diameter": diameter_in}
+def can(diameter_in: float, mass_kg: float | None = None):
+    """A user can (aluminium, default wall) of that diameter, 4.8 in tall; its default
+    mass unless ``mass_kg`` is given."""
+    table: dict = {"name": f"can-{diameter_in:.2f}in", "shape": "can", "diameter": diameter_in}
     table["height"] = 4.8
+    if mass_kg is not None:
+        table["mass"] = mass_kg
     return object_from_table(table, "grasp_clearance.py", "objects[0]")
 
 
-def trials_of(diameter_in: float, trials: int, seed: int):
+def trials_of(diameter_in: float, trials: int, seed: int, mass_kg: float | None = None):
     """``(held, centre errors mm where the fingers closed, causes, centre errors of the
     attempts nothing pushed)`` over ``trials`` perturbed Front-Wrap attempts."""
-    spec = can(diameter_in)
+    spec = can(diameter_in, mass_kg)
     referee = Referee(user_objects=[spec])
     noise = GraspNoise(placement_yaw="random")
     rng = np.random.default_rng([seed, int(round(diameter_in * 1000))])
@@ -66,15 +72,23 @@ def main(argv=None) -> None:
     ap.add_argument("--trials", type=int, default=20)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--diameters", type=str, default=None, help="comma-separated, inches")
+    ap.add_argument("--mass", type=float, default=None, help="every can's mass (kg)")
     args = ap.parse_args(argv)
     if args.trials < 1:
         ap.error("--trials must be at least 1")
+    if args.mass is not None and not args.mass > 0:
+        ap.error("--mass must be a mass in kg above 0, e.g. 0.37")
     diameters = DIAMETERS_IN
     if args.diameters:
         try:
             diameters = tuple(float(v) for v in args.diameters.split(","))
         except ValueError:
             ap.error("--diameters takes numbers in inches, e.g. 2.6,3.0,3.4")
+    try:  # every can must be a plausible object (a clear line, not a traceback)
+        for dia in diameters:
+            can(dia, args.mass)
+    except ScenarioError as e:
+        ap.error(str(e))
     opening_in = 2 * GRIPPER_OPEN / 0.0254
     print(f"Front-Wrap, {args.trials} perturbed trials per can, opening {opening_in:.3f} in")
     head = f"{'diameter in':>11s} {'clearance/side mm':>17s} {'held':>6s} {'centre err mm':>14s}"
@@ -82,7 +96,7 @@ def main(argv=None) -> None:
     sonar: list[float] = []
     clearances = []
     for dia in diameters:
-        held, errors, causes, clean = trials_of(dia, args.trials, args.seed)
+        held, errors, causes, clean = trials_of(dia, args.trials, args.seed, args.mass)
         clearance = (2 * GRIPPER_OPEN - dia * 0.0254) / 2 * 1000
         clearances.append((dia, clearance))
         if clearance >= UNTOUCHED_MM:
