@@ -26,10 +26,15 @@ is valued at its entropy priced at the cheapest cost per bit
 a test that leads to thin nodes look cheap.
 
 Search: depth-first, the candidates of a node in order of I^2/C, each child's value
-memoised under its path (the set of (feature, value) tests, with the last test when
-moves make costs depend on order). Branch and bound: a candidate is abandoned as soon as
-its cost plus the children summed so far reaches the best found at the node, and a
-child's sub-problem is solved only under the budget what remains allows.
+memoised under its tests (their set, with the last test when moves make costs depend on
+order) and its rules with their weights (a rule lacking two tests is weighted by the
+branch frequencies met in the order they were made, so the same set of tests can leave
+other weights: keyed by the set alone, a value would depend on which order the search
+met first). Branch and bound: a candidate is abandoned as soon as its cost plus the
+children summed so far reaches the best found at the node, and a child's sub-problem is
+solved only under the budget what remains allows. At the node being decided, a candidate
+is searched only under the bound within which it could still be chosen (the tolerance
+above the best found before it).
 
 Bound: at most ``max_work`` (example, split, column) cells are counted per decision
 (:func:`~cslearn.lookahead.expand_wild`'s work). A decision whose search does not finish
@@ -86,10 +91,22 @@ class OptimalSearch:
     def _leaf_cost(self, minority: float) -> float:
         return 0.0 if self.error_cost is None else self.error_cost * minority
 
-    def _key(self, trail: tuple[tuple[int, int], ...], costs: PathCosts) -> object:
+    def _key(
+        self,
+        trail: tuple[tuple[int, int], ...],
+        costs: PathCosts,
+        idx: np.ndarray,
+        w: np.ndarray,
+    ) -> object:
+        """What V(S) depends on: the tests made (their set: the features left and the
+        groups paid; with moves, the last one too, where the robot stands) and the rules
+        with their weights. The weights are part of it because a rule lacking two tests
+        is shared by the branch frequencies met in the order they were made: the same
+        tests in another order can leave the same rules weighted otherwise."""
+        rules = (idx.tobytes(), w.tobytes())
         if costs.after is None:
-            return frozenset(trail)
-        return (frozenset(trail), trail[-1][0] if trail else -1)
+            return (frozenset(trail), rules)
+        return (frozenset(trail), trail[-1][0] if trail else -1, rules)
 
     def value(
         self,
@@ -112,7 +129,7 @@ class OptimalSearch:
             c = costs.at(tuple(col for col, _ in trail))[cand]
             horizon = Lookahead.horizon(h, g, c)
             return horizon if self.error_cost is None else min(horizon, self._leaf_cost(minority))
-        key = self._key(trail, costs)
+        key = self._key(trail, costs, idx, w)
         hit = self._memo.get(key)
         if hit is not None:
             return hit
@@ -202,7 +219,7 @@ class OptimalSearch:
             return fallback() if fallback is not None else None
         self._memo, self.work = {}, 0.0
         try:
-            q = self._exact_q(rules, cand, pick, costs)
+            q = self._exact_q(rules, cand, pick, costs, gr, preferred)
         except OverBudget:
             self.decisions["fallback"] = self.decisions.get("fallback", 0) + 1
             return search.choose(
@@ -221,15 +238,37 @@ class OptimalSearch:
         return int(pick[np.flatnonzero(q <= best + 1e-9 * max(1.0, abs(best)))[0]])
 
     def _exact_q(
-        self, rules: np.ndarray, cand: np.ndarray, pick: np.ndarray, costs: PathCosts
+        self,
+        rules: np.ndarray,
+        cand: np.ndarray,
+        pick: np.ndarray,
+        costs: PathCosts,
+        g: np.ndarray,
+        preferred: int | None,
     ) -> np.ndarray:
-        """Q of every candidate at ``pick`` without pruning across candidates (each one's
-        exact value, so that the previous test can be kept within the tolerance)."""
+        """Q of the candidates at ``pick`` that can be chosen; inf for the others.
+
+        A candidate can be chosen while its Q is within the tolerance of the least (the
+        previous test, ``preferred``, is kept there) or within rounding of it (the
+        first such is taken). So each is searched under the bound ``best + tolerance x
+        |best|`` (plus rounding) of the best found before it: one past it could not be
+        chosen even had the best been found first, and its exact Q is not needed. The
+        previous test is searched first, then the others in order of I^2/C (the likely
+        best early: tight bounds).
+        """
         w = np.ones(rules.size)
-        q = np.empty(pick.size)
-        for r in range(pick.size):
-            qr, _ = self.q_values(rules, w, cand, pick[r : r + 1], (), costs)
+        q = np.full(pick.size, np.inf)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            order = np.argsort(-tan(g[pick], costs.at(())[cand][pick]), kind="stable").tolist()
+        if preferred is not None and preferred in pick.tolist():
+            first = pick.tolist().index(preferred)
+            order = [first] + [r for r in order if r != first]
+        best = np.inf
+        for r in order:
+            bound = best + self.tolerance * abs(best) + 2e-9 * max(1.0, abs(best))
+            qr, _ = self.q_values(rules, w, cand, pick[r : r + 1], (), costs, bound)
             q[r] = qr[0]
+            best = min(best, float(qr[0]))
         return q
 
 

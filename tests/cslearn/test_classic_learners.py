@@ -20,8 +20,10 @@ import numpy as np
 import pytest
 
 from cslearn import Example, Feature, Kind, TableProbe, make_learner, run_object
+from cslearn.domains.dnf import draw_concept
 from cslearn.errors import InvalidValueError
 from cslearn.learners import LEARNERS
+from cslearn.learners.cs_opt import OptimalSearch
 from cslearn.learners.eg2 import EG2Measure
 from cslearn.learners.icet import walk
 from cslearn.learners.idx import NortonSearch
@@ -29,7 +31,7 @@ from cslearn.library import Library
 from cslearn.lookahead import Lookahead, PathCosts
 from cslearn.measures import tan
 from cslearn.runs import run_sequence
-from cslearn.tree import Node, classify
+from cslearn.tree import Node, classify, gains
 
 FEATURES = [Feature("X", Kind.BOOLEAN, cost=10.0), Feature("Y", Kind.BOOLEAN, cost=1.0)]
 ROWS = [(True, True, "pos"), (True, True, "pos"), (False, True, "neg"), (False, False, "neg")]
@@ -221,3 +223,38 @@ def test_classic_learners_learn_the_concept_and_are_deterministic(name):
     assert not any(r.error for r in res.records[-30:])
     _, again = run()
     assert [r.cost for r in res.records] == [r.cost for r in again.records]
+
+
+def test_cs_opt_values_do_not_depend_on_the_order_candidates_are_searched():
+    """Rules lacking two tests are weighted by the branch frequencies met on the way, so
+    the same tests in another order can leave the same rules weighted otherwise: each
+    candidate searched alone from an empty memo has the Q that the whole decision (one
+    memo, bounds from the candidates before it) gives it, where it can be chosen."""
+    drawn = draw_concept(1000)
+    feats = drawn.features()
+    concept = drawn.concept()
+    rng = np.random.default_rng(3)
+    lib = Library(feats)
+    for k in range(250):
+        values = {f.name: bool(rng.integers(2)) for f in feats}
+        label = "positive" if concept.evaluate(values) else "negative"
+        known = {n: v for n, v in values.items() if rng.random() < 0.6}
+        lib.add(Example(known, label, f"o{k}"))
+    search = OptimalSearch(lib, None, 1e12, {})
+    rules = np.arange(len(lib))
+    cand = np.arange(len(feats))
+    costs = PathCosts(feats, np.array([f.cost for f in feats]))
+    g = gains(lib, rules, cand)
+    pick = np.flatnonzero(Lookahead.significant(g, rules.size))
+    assert pick.size >= 2
+    for preferred in [None, *pick.tolist()]:
+        search._memo = {}
+        together = search._exact_q(rules, cand, pick, costs, g, preferred)
+        best = together.min()
+        for r in range(pick.size):
+            search._memo = {}
+            alone, _ = search.q_values(rules, np.ones(rules.size), cand, pick[r : r + 1], (), costs)
+            if alone[0] <= best * 1.02:  # a candidate that can be chosen: its exact Q
+                assert together[r] == alone[0]
+            else:  # one that cannot: not searched to the end
+                assert together[r] >= alone[0] * (1 - 1e-12) or together[r] == np.inf
