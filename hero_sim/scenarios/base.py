@@ -144,6 +144,14 @@ def unique_list(t: Table, name: str, items: list, max_items: int) -> None:
             seen.add(marker)
 
 
+def require_names(t: Table, name: str, items: list) -> None:
+    """Refuse an item that is not a string, by its index: a list or table inside a list
+    of names is unhashable, so a look-up in a registry would fail without saying where."""
+    for i, item in enumerate(items):
+        if not isinstance(item, str):
+            raise t.error(f"{name}[{i}]", f"must be a name (a string), not {item!r}")
+
+
 def _type_names(types) -> str:
     names = {
         int: "an integer",
@@ -273,6 +281,7 @@ class Common:
 def read_common(t: Table, name: str, kind: str, window: int, max_objects: int) -> dict:
     """Read the shared keys (robot parsers call this too)."""
     learners = t.get("learners", list, list(Common.learners), "a list of learner names")
+    require_names(t, "learners", learners)
     for i, ln in enumerate(learners):
         if ln not in LEARNERS:
             raise t.error(

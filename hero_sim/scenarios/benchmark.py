@@ -65,7 +65,15 @@ from hero_sim.results import ScenarioResult
 from hero_sim.sweep import run_sweep, sweep_identity_of
 
 from . import benchmark_report as report
-from .base import Common, RunOptions, Table, check_work, read_common, unique_list
+from .base import (
+    Common,
+    RunOptions,
+    Table,
+    check_work,
+    read_common,
+    require_names,
+    unique_list,
+)
 
 KIND = "benchmark"
 DOMAINS = ("grid", "dnf", "robot")
@@ -119,6 +127,7 @@ def _int_list(t: Table, key: str, default: Sequence[int], lo: int, hi: int) -> t
 def parse(t: Table, name: str) -> BenchmarkScenario:
     common = read_common(t, name, KIND, window=100, max_objects=100_000)
     domains = t.get("domains", list, list(DOMAINS), "a list of domains")
+    require_names(t, "domains", domains)
     for i, d in enumerate(domains):
         if d not in DOMAINS:
             raise t.error(f"domains[{i}]", f"unknown domain {d!r}; valid: {', '.join(DOMAINS)}")
@@ -130,6 +139,7 @@ def parse(t: Table, name: str) -> BenchmarkScenario:
     if not factors:
         raise t.error("error_factors", "must not be empty")
     given = t.get("error_cost_learners", list, ["icet", "mincost", "cs-opt"], "learner names")
+    require_names(t, "error_cost_learners", given)
     for i, ln in enumerate(given):
         if ln not in LEARNERS or "error_cost" not in LEARNERS[ln].PARAMS:
             with_e = sorted(n for n, c in LEARNERS.items() if "error_cost" in c.PARAMS)

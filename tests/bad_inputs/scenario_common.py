@@ -21,7 +21,7 @@ def cases() -> list[Case]:
         out.append(scenario_case(c, f"max_objects={v!r}", b, ("max_objects",), v))
     for v in (-1, 1.5, "0", True, 2**63):
         out.append(scenario_case(c, f"seed={v!r}", b, ("seed",), v))
-    for v in ([], ["c4.5"], "cs-id3", ["cs-id3", "cs-id3"], [1]):
+    for v in ([], ["c4.5"], "cs-id3", ["cs-id3", "cs-id3"], [1], [[]], [{"a": 1}]):
         out.append(scenario_case(c, f"learners={v!r}", b, ("learners",), v, "learners"))
     p = ("params",)
     for ln, k, v in [
@@ -58,4 +58,12 @@ def cases() -> list[Case]:
         scenario_case(c, "seed=inf", b, ("seed",), INF, "seed"),
         scenario_case(c, "description a list", b, ("description",), ["a"], "description"),
     ]
+    bench = "benchmark"
+    for key, v in [
+        ("domains", [[]]),
+        ("domains", ["forest"]),
+        ("error_cost_learners", [[]]),
+        ("error_cost_learners", ["id3"]),
+    ]:
+        out.append(scenario_case(c, f"benchmark {key}={v!r}", bench, (key,), v, key))
     return out
