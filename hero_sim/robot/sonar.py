@@ -229,8 +229,11 @@ def _planned_and_taken(robot, batch, poses, ok, origins, dirs, heading, targets,
         scene = cl.scene_boxes(robot.data)
     first = np.array([p[0] for p in poses])
     _take(robot, batch, poses, first, targets, aims, row=k)
-    within = np.r_[np.full(k, robot.margin + SLACK_M), np.full(k, SLACK_M)]
-    hits = cl.close(batch.gpos, batch.gmat, scene, within, np.arange(2 * k) >= k)
+    within = np.full(2 * k, SLACK_M)
+    within[:k] = robot.margin + SLACK_M
+    contact = np.zeros(2 * k, dtype=bool)
+    contact[k:] = True
+    hits = cl.close(batch.gpos, batch.gmat, scene, within, contact)
     near, touch = hits[:k], hits[k:]
     _search(robot, batch, poses, near, origins, dirs, heading)
     ok[:] = [p[0] for p in poses]

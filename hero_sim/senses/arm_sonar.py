@@ -190,3 +190,13 @@ def rows(v, k: int) -> np.ndarray:
     """``v`` as (k, 3) rows: one (3,) vector repeated, or (k, 3) as it is."""
     v = np.asarray(v, dtype=float)
     return v.reshape(k, 3) if v.size == 3 * k and v.ndim == 2 else np.repeat(v.reshape(1, 3), k, 0)
+
+
+def columns(*cols) -> np.ndarray:
+    """1-D arrays of one length (or scalars) as the columns of an (n, len(cols)) array:
+    ``np.c_`` without its parsing, which costs more than a short line's arithmetic."""
+    n = max(np.size(c) for c in cols)
+    out = np.empty((n, len(cols)))
+    for j, c in enumerate(cols):
+        out[:, j] = c
+    return out

@@ -45,7 +45,9 @@ def count_dips(ranges: Sequence[float | None] | np.ndarray) -> int:
     left = np.minimum.accumulate(big)
     right = np.minimum.accumulate(big[::-1])[::-1]
     depth = in_to_m(HOLE_DEPTH_IN)
-    nearer_both = np.maximum(np.r_[np.inf, left[:-1]], np.r_[right[1:], np.inf])
+    nearer_both = np.maximum(
+        np.concatenate(([np.inf], left[:-1])), np.concatenate((right[1:], [np.inf]))
+    )
     return int(np.sum(~np.isnan(r) & (r - nearer_both > depth)))
 
 

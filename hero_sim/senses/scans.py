@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from hero_sim.senses.arm_sonar import ArmSonar
+from hero_sim.senses.arm_sonar import ArmSonar, columns
 from hero_sim.senses.extents import bracketed, count_dips, edge_corrected_extent, main_extent
 from hero_sim.senses.table4 import (
     D_SCAN_MARGIN_IN,
@@ -49,7 +49,9 @@ def survey_top(s: ArmSonar, sighting, theta: float, z: float) -> float | None:
     near, far = sighting.near_face(theta), sighting.near_face(theta + 180.0)
     step = in_to_m(SURVEY_STEP_IN)
     a = np.arange(near + in_to_m(1.0), -(far + in_to_m(1.0)) - 1e-9, -step)
-    line = s.cast(np.c_[c[0] + a * u[0], c[1] + a * u[1], np.full(len(a), z)], DOWN, heading, side)
+    line = s.cast(
+        columns(c[0] + a * u[0], c[1] + a * u[1], np.full(len(a), z)), DOWN, heading, side
+    )
     s.keep(line)
     if not line.taken.any():
         return None
@@ -76,8 +78,8 @@ def h_scan(s: ArmSonar, sighting, d: float, theta: float) -> tuple[float | None,
     cut = False  # a row lost an edge, or the rows stopped, at poses the robot cannot take
     for row in range(MAX_ROWS):
         z = in_to_m(ROW_START_IN + row * ROW_STEP_IN)
-        line = np.c_[spot[0] + offsets * lateral[0], spot[1] + offsets * lateral[1]]
-        cast = s.cast(np.c_[line, np.full(len(offsets), z)], direction)
+        xs, ys = spot[0] + offsets * lateral[0], spot[1] + offsets * lateral[1]
+        cast = s.cast(columns(xs, ys, np.full(len(offsets), z)), direction)
         s.keep(cast)
         missing = ~cast.taken
         ranges = np.where(cast.ranges < gate, cast.ranges, np.nan)
@@ -144,7 +146,7 @@ def d_scan(
         offs = [sign * k * in_to_m(ROW_STEP_IN) for sign, k in lines]
         pts = np.concatenate(
             [
-                np.c_[b[0] + pos * u[0], b[1] + pos * u[1], np.full(len(pos), z)]
+                columns(b[0] + pos * u[0], b[1] + pos * u[1], np.full(len(pos), z))
                 for b in (c + off * lateral for off in offs)
             ]
         )

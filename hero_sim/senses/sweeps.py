@@ -8,7 +8,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from hero_sim.senses.arm_sonar import ArmSonar, rows
+from hero_sim.senses.arm_sonar import ArmSonar, columns, rows
 from hero_sim.senses.extents import merged_runs
 from hero_sim.senses.scans import first_look
 from hero_sim.senses.table4 import (
@@ -175,7 +175,7 @@ def h_sweep(s: ArmSonar, sighting, d: float, theta: float, step: float) -> float
 
     def make_dirs(a):
         y = yaw0 + np.radians(a)
-        return np.c_[np.cos(y), np.sin(y), np.zeros(len(a))]
+        return columns(np.cos(y), np.sin(y), np.zeros(len(a)))
 
     def is_object(r, a):
         return r < gate  # NaN (no echo) is not
@@ -200,7 +200,7 @@ def v_sweep(s: ArmSonar, sighting, d: float, theta: float, step: float) -> float
 
     def make_dirs(a):
         e = np.radians(a)
-        return np.c_[-u[0] * np.cos(e), -u[1] * np.cos(e), np.sin(e)]
+        return columns(-u[0] * np.cos(e), -u[1] * np.cos(e), np.sin(e))
 
     def is_object(r, a):
         e = np.radians(a)
@@ -229,7 +229,7 @@ def s_sweep(s: ArmSonar, sighting, d: float, theta: float, step: float) -> float
 
     def make_dirs(a):  # a: degrees from straight down toward the object
         e = np.radians(a)
-        return np.c_[-u[0] * np.sin(e), -u[1] * np.sin(e), -np.cos(e)]
+        return columns(-u[0] * np.sin(e), -u[1] * np.sin(e), -np.cos(e))
 
     def is_object(r, a):
         dip = math.pi / 2 - np.radians(a)  # depression of the axis below horizontal
