@@ -33,6 +33,11 @@ Target: at most 50 ms per decision at 10^3 examples x 72 features with K = 2.
 includes the lookahead it falls back to). Target: at most 100 ms per decision at 10^3
 examples.
 
+``--plain-ibl`` times CS-IBL against its plain step-by-step formulation
+(``tests/cslearn/plain_cs_ibl.py``) on the same library, object by object alternating,
+and stops with an error if any decision differs.
+Target: CS-IBL at most 60 ms per object at 10^5 examples x 72 features.
+
 Usage: ``python tools/bench_learners.py [--sizes 100 1000 10000 100000] [--objects 20]``
 """
 
@@ -42,6 +47,7 @@ import argparse
 import copy
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -133,6 +139,36 @@ def learner_ms(name, n, feats, x, y, partial, objects, rng, warmup=10, **params)
         run_object(learner, probe, index=i + 1)
     total = time.perf_counter() - start - TimedProbe.spent
     return 1000.0 * total / objects
+
+
+def plain_ibl_ms(n, feats, objects, rng, warmup=5) -> tuple[float, float]:
+    """(vectorised, plain) CS-IBL milliseconds per object on one library of ``n`` partial
+    examples, alternating object by object; raises if a decision differs."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+    from tests.cslearn.plain_cs_ibl import PlainCSIBL
+
+    x, y = make_data(n, feats, rng)
+    fast = make_learner("cs-ibl", feats)
+    mask = rng.random(x.shape) < 0.5
+    for i in range(n):
+        fast.library.add(Example(to_values(x[i], feats, mask[i]), LABELS[y[i]]))
+    plain = PlainCSIBL(feats)
+    plain.library = copy.deepcopy(fast.library)
+    xt, yt = make_data(objects + warmup, feats, rng)
+    spent = {"fast": 0.0, "plain": 0.0}
+    for i in range(objects + warmup):
+        seen = []
+        for which, learner in (("fast", fast), ("plain", plain)):
+            probe = TimedProbe(feats, to_values(xt[i], feats), LABELS[yt[i]], LABELS)
+            TimedProbe.spent = 0.0
+            t = time.perf_counter()
+            rec = run_object(learner, probe, index=i + 1)
+            if i >= warmup:
+                spent[which] += time.perf_counter() - t - TimedProbe.spent
+            seen.append(([m.feature for m in rec.measurements], rec.predicted, rec.saved))
+        if seen[0] != seen[1]:
+            raise SystemExit(f"object {i + 1}: the vectorised CS-IBL decided otherwise")
+    return 1000.0 * spent["fast"] / objects, 1000.0 * spent["plain"] / objects
 
 
 def robot_like_features() -> list[Feature]:
@@ -250,7 +286,18 @@ def main(argv=None) -> int:
     ap.add_argument(
         "--cs-opt", action="store_true", help="also time cs-opt's exact search per decision"
     )
+    ap.add_argument(
+        "--plain-ibl", action="store_true", help="CS-IBL against its plain formulation, only"
+    )
     args = ap.parse_args(argv)
+    if args.plain_ibl:
+        print(f"{'examples':>9} {'cs-ibl ms/obj':>14} {'plain ms/obj':>13} {'same':>5}")
+        for n in args.sizes:
+            fast, plain = plain_ibl_ms(
+                n, make_features(), args.objects, np.random.default_rng([args.seed, n])
+            )
+            print(f"{n:>9} {fast:>14.1f} {plain:>13.1f} {'yes':>5}", flush=True)
+        return 0
     if args.lookahead:
         print(
             f"{'examples':>9} {'lookahead':>9} {'ms/decision':>12} {'max ms':>8} "

@@ -22,11 +22,20 @@ ratio, and the worst run. A tree that errs is not comparable to the optimum (a w
 can be cheap): its rows say so and its ratio is not counted. For ``cs-opt`` a run "holds
 its bound" when every decision was searched exactly (no fallback to the lookahead); its
 summary is over those runs.
+
+``--explain CONCEPT`` reruns ``cs-opt`` on one DNF concept (run 0) and shows why its
+converged tree costs what it does: its exact cost and the concept's optimum, then at the
+root, over the library read as rules (``cs-opt``'s reading), every feature's gain, which
+are candidates (significant gain), the Q of each candidate and of the optimum's root
+test searched exactly over that library, and the root's branches (their frequencies,
+entropies and minority weights; a minority of at most ``cslearn.lookahead.NOISE`` is a
+leaf there).
 """
 
 from __future__ import annotations
 
 import argparse
+import functools
 import itertools
 import json
 import sys
@@ -39,7 +48,10 @@ from cslearn.domains.dnf import SEEDS, draw_concept
 from cslearn.domains.synthetic import SyntheticDomain, grid_domain, parse_concept
 from cslearn.features import Feature, Kind
 from cslearn.learners import make_learner
+from cslearn.learners.cs_opt import OptimalSearch
+from cslearn.lookahead import Lookahead, PathCosts, expand_wild
 from cslearn.runs import run_sequence
+from cslearn.tree import gains
 from hero_sim.scenarios.registry import load_scenario
 from hero_sim.scenarios.table_common import make_learner_for
 
@@ -123,6 +135,80 @@ def dnf_summary(rows: list[dict], learners: list[str]) -> list[str]:
     return lines
 
 
+def optimal_root(concept, costs: dict) -> str:
+    """The first test of a minimum expected-cost tree of ``concept`` (uniform values)."""
+    names = concept.names
+
+    @functools.cache
+    def best(fixed: tuple) -> tuple[float, str | None]:
+        known = dict(fixed)
+        free = [n for n in names if n not in known]
+        truth = {
+            concept.evaluate({**known, **dict(zip(free, bits))})
+            for bits in itertools.product([False, True], repeat=len(free))
+        }
+        if len(truth) == 1:
+            return 0.0, None
+        out: tuple[float, str | None] = (np.inf, None)
+        for f in free:
+            v = costs[f] + 0.5 * sum(
+                best(tuple(sorted({**known, f: b}.items())))[0] for b in (False, True)
+            )
+            if v < out[0] - 1e-12:
+                out = (v, f)
+        return out
+
+    return str(best(())[1])
+
+
+def explain(concept_seed: int, seed: int) -> int:
+    """``--explain``: cs-opt's converged tree on one concept against the library's view."""
+    drawn = draw_concept(concept_seed)
+    domain, concept = drawn.domain(), drawn.concept()
+    objects = np.random.default_rng([seed, concept_seed, 0, 1])
+    learner = make_learner("cs-opt", domain.features)
+    run_sequence(learner, lambda i: domain.probe(objects), window=100, max_objects=3000)
+    costs = {f.name: f.cost for f in domain.features}
+    cost, err = exact(learner.tree(), costs, concept)
+    root = learner.tree().feature
+    print(f"concept {concept_seed}: {drawn.text}; costs {costs}")
+    print(
+        f"converged tree: root {root}, exact cost {cost:.2f} (error {err:.3f}); optimum "
+        f"{drawn.optimum():.2f}, root {optimal_root(concept, costs)}"
+    )
+    lib = learner.library
+    search = OptimalSearch(lib, None, 1e12, {})
+    rules = np.flatnonzero(~search.fallback_search.refuted())
+    cand = np.arange(len(lib.features))
+    names = [f.name for f in lib.features]
+    path_costs = PathCosts(lib.features, np.array([f.cost for f in lib.features]))
+    g = gains(lib, rules, cand)
+    pick = np.flatnonzero(Lookahead.significant(g, rules.size))
+    known = (lib.codes >= 0).sum(axis=0)
+    print(
+        f"library: {len(lib)} examples, {rules.size} rules not refuted; per feature, "
+        "known in / gain over the rules:"
+    )
+    print("  " + ", ".join(f"{n} {k} / {x:+.3f}" for n, k, x in zip(names, known, g)))
+    opt = lib.index[optimal_root(concept, costs)]
+    shown = sorted(set(pick.tolist()) | {opt})
+    for col in shown:
+        search._memo, search.work = {}, 0.0
+        q, _ = search.q_values(rules, np.ones(rules.size), cand, np.array([col]), (), path_costs)
+        kind = "candidate" if col in pick else "not a candidate"
+        print(f"  Q over the library of {names[col]} ({kind}): {q[0]:.2f}")
+    for col in shown:
+        codes, p, rows, _, h, _, minority = expand_wild(
+            lib, rules, np.ones(rules.size), np.array([col]), cand
+        )[0]
+        parts = [
+            f"{names[col]}={int(c)}: p {pv:.3f}, {len(r)} rules, H {hv:.3f}, minority {m:.3f}"
+            for c, pv, r, hv, m in zip(codes, p, rows, h, minority)
+        ]
+        print("  " + "; ".join(parts))
+    return 0
+
+
 def dnf_main(args) -> int:
     learners = args.learner or DNF_LEARNERS
     jobs = [(c, n, r, args.seed) for c in args.concepts for n in learners for r in range(args.runs)]
@@ -146,7 +232,10 @@ def main(argv=None) -> int:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--learner", action="append", help="only this learner (repeatable)")
     ap.add_argument("--cells", nargs="+", help="grid cells as IRRELEVANT/CONDITION")
+    ap.add_argument("--explain", type=int, metavar="CONCEPT", help="cs-opt on one concept")
     args = ap.parse_args(argv)
+    if args.explain is not None:
+        return explain(args.explain, args.seed)
     if args.dnf:
         return dnf_main(args)
     if args.scenario is None:
