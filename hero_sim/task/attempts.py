@@ -57,6 +57,31 @@ def _matching(features: Sequence[Feature], a: dict, b: dict) -> bool:
     return bool(names) and all(by_name[n].same(a[n], b[n]) for n in names)
 
 
+def matching_evidence(
+    features: Sequence[Feature],
+    values: dict,
+    procedure: str,
+    successes: Sequence[tuple[dict, str, int, str]],
+) -> tuple[set[int], list[str]]:
+    """What the robot's earlier successes on descriptions matching ``values`` tell of
+    ``procedure``: the approaches it ran from in them, and the classes every one of them
+    was saved as (one per success).
+
+    A success counts for the approach it ran from, also when it was saved as ``*``: a
+    ``*`` from a round footprint counting for all four approaches would hand ``*`` to
+    every later match, a lying can that shares one value with an upright can included,
+    where other approaches fail.
+    """
+    approaches: set[int] = set()
+    carried = []
+    for seen, p, t, kept in successes:
+        if _matching(features, values, seen):
+            carried.append(kept)
+            if p == procedure:
+                approaches.add(t)
+    return approaches, carried
+
+
 class Presentation(Protocol):
     """What the attempts read of the presentation they belong to (a
     :class:`~hero_sim.task.probe.RobotProbe`)."""
@@ -135,7 +160,7 @@ class Attempts:
         seconds = (GRASP_SECONDS[procedure] + move) if charge else 0.0
         if charge:
             env.clock += GRASP_SECONDS[procedure]
-        saved = self._saved_class(procedure, theta) if rec.success else label
+        saved = self.saved_class(procedure, theta) if rec.success else label
         entry: dict[str, Any] = {
             "label": label,
             "approach": theta,
@@ -183,25 +208,18 @@ class Attempts:
         rng = np.random.default_rng([stream[0], 9, *stream[1:], k])
         return draw_error(noise, rng)
 
-    def _saved_class(self, procedure: str, theta: int) -> str:
+    def saved_class(self, procedure: str, theta: int) -> str:
         """The class the robot saves after ``procedure`` from ``theta`` succeeded, by
         :func:`~hero_sim.task.classes.save_rule` from what it knows (its own successes on
         matching descriptions), with the other classes seen to work in :attr:`works`;
         the success is remembered as evidence."""
         env, values = self.env, self.probe.values
-        approaches: set[int] = set()
-        carried = []
-        for seen, p, t, kept in env.successes:
-            if _matching(env.features, values, seen):
-                carried.append(kept)
-                if p == procedure:
-                    approaches |= set(APPROACHES) if t is None else {t}
+        approaches, carried = matching_evidence(env.features, values, procedure, env.successes)
         default = saved_label(procedure, theta, approaches, self.probe.round_seen)
         failed = self.tried - {(procedure, theta)}
         round_seen = self.probe.round_seen
         saved, self.works = save_rule(procedure, theta, default, carried, failed, round_seen)
-        star = parse_grasp_label(saved)[1] is None
-        env.successes.append((dict(values), procedure, None if star else theta, saved))
+        env.successes.append((dict(values), procedure, theta, saved))  # the approach it ran from
         return saved
 
     def _no_grab(self, label: str) -> Attempt:

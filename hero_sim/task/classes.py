@@ -12,8 +12,10 @@ with evidence of its own:
   silhouette's extent from its centre varies by at most :data:`ROUND_SPREAD_M` over all
   directions: an upright can or cup), so no approach differs from another; or
 * its own successes with the procedure, on descriptions that match this one (every
-  feature both measured agrees within its expected error, at least one shared), cover
-  all four approach orientations -- a success saved as ``*`` counts for all four.
+  feature both measured agrees within its expected error, at least one shared), came
+  from all four approach orientations -- each success counts for the approach it ran
+  from, also one saved as ``*`` (a round can's ``*`` counting for all four would pass
+  to a lying can that shares one value with it, where other approaches fail).
 
 **Several grasps may work on one object** (an upright can takes a Front-Wrap or a
 Top-Hor-Grip), so what works is a set, and one rule (:func:`save_rule`) decides what is

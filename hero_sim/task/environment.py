@@ -94,10 +94,10 @@ class RobotEnvironment:
         self._referee: Referee | None = None
         self.frames: FrameEmitter | None = None
         self._replays = Replays()
-        # The robot's memory of its own successes this run: (values, procedure, approach
-        # or None for "*" evidence, class saved); the evidence for "*"
-        # (classes.saved_label) and for what works (classes.save_rule).
-        self.successes: list[tuple[dict, str, int | None, str]] = []
+        # The robot's memory of its own successes this run: (values, procedure, the
+        # approach it ran from, class saved); the evidence for "*" (classes.saved_label)
+        # and for what works (classes.save_rule).
+        self.successes: list[tuple[dict, str, int, str]] = []
         if observer is not None:
             self.frames = FrameEmitter(observer)
         self.clock = 0.0  # the run's simulated time (s): every charged second advances it
