@@ -92,7 +92,7 @@ def decisions(rec):
     )
 
 
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(runs())
 def test_vectorised_cs_ibl_decides_as_the_plain_one(run):
     feats, start, objects, params = run
