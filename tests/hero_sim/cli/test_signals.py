@@ -38,11 +38,23 @@ def started(pid: int, marker: str) -> bool:
         return False
 
 
-def interrupt(argv: list[str], sig: int, group: bool, marker: str, cwd: Path) -> tuple:
+def default_sigint() -> None:
+    """In the child before it runs: Ctrl-C's default disposition. A shell without job
+    control starts background commands with SIGINT ignored, which their children inherit
+    (Python then installs no KeyboardInterrupt handler); the tests are about what cshero
+    does when the signal arrives, whoever started pytest."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+def interrupt(
+    argv: list[str], sig: int, group: bool, marker: str, cwd: Path, settle: float = 1.0
+) -> tuple:
+    """Run cshero, send ``sig`` ``settle`` s after it loads ``marker``, and report."""
     proc = subprocess.Popen(
         [sys.executable, "-c", MAIN, *argv],
         cwd=cwd,
         start_new_session=True,
+        preexec_fn=default_sigint,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,
@@ -51,8 +63,8 @@ def interrupt(argv: list[str], sig: int, group: bool, marker: str, cwd: Path) ->
         deadline = time.monotonic() + STARTED_SECONDS
         while not started(proc.pid, marker) and proc.poll() is None:
             assert time.monotonic() < deadline, "the command never reached its work"
-            time.sleep(0.2)
-        time.sleep(1.0)  # into the work
+            time.sleep(0.02)
+        time.sleep(settle)  # into the work
         assert proc.poll() is None, proc.stderr.read()
         sent = time.monotonic()
         (os.killpg if group else os.kill)(proc.pid, sig)
@@ -105,5 +117,8 @@ def test_the_grasp_matrix_stops_its_pool(tmp_path, sig, group):
 @pytest.mark.physics
 @pytest.mark.parametrize("sig, group", WAYS[:2])
 def test_sensing_stops(tmp_path, sig, group):
-    result = interrupt(["sense", "tumbler-16oz-upright"], sig, group, "mujoco", tmp_path)
+    # Sensing one object takes about 1.4 s after MuJoCo loads on an idle machine: a short
+    # settle sends the signal while it senses, not after it has finished.
+    argv = ["sense", "tumbler-16oz-upright"]
+    result = interrupt(argv, sig, group, "mujoco", tmp_path, settle=0.2)
     check(result, "interrupted")
