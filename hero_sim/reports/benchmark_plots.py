@@ -8,33 +8,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from hero_sim.errors import CSHeroError, OutputError
-
-INSTALL_HINT = 'matplotlib is needed for plots: pip install "cs-hero[plots]"'
-FORMATS = ("png", "svg")
-
-
-def _pyplot() -> Any:
-    try:
-        import matplotlib
-    except ImportError:
-        raise CSHeroError(INSTALL_HINT) from None
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _save(fig: Any, out: Path, name: str) -> list[str]:
-    written = []
-    for ext in FORMATS:
-        path = out / f"{name}.{ext}"
-        try:
-            fig.savefig(path, dpi=110, bbox_inches="tight")
-        except OSError as exc:
-            raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None
-        written.append(str(path))
-    return written
+from hero_sim.reports.figures import pyplot, save_figure
 
 
 def pareto(points: list[tuple[float, float, str]]) -> list[tuple[float, float, str]]:
@@ -48,7 +22,7 @@ def pareto(points: list[tuple[float, float, str]]) -> list[tuple[float, float, s
 
 def plot_benchmark(doc: Mapping[str, Any], out: Path) -> dict[str, dict]:
     """Two figures per domain: ``benchmark-DOMAIN-cost`` and ``benchmark-DOMAIN-pareto``."""
-    plt = _pyplot()
+    plt = pyplot()
     drawn: dict[str, dict] = {}
     factors = [f"{k:g}" for k in doc["error_factors"]]
     xs = [float(f) for f in factors]
@@ -66,7 +40,7 @@ def plot_benchmark(doc: Mapping[str, Any], out: Path) -> dict[str, dict]:
         ax.set_title(f"{doc.get('scenario', '')}: {domain}")
         ax.legend(fontsize=8)
         name = f"benchmark-{domain}-cost"
-        drawn[name] = {"lines": lines, "files": _save(fig, out, name)}
+        drawn[name] = {"lines": lines, "files": save_figure(fig, out, name)}
         plt.close(fig)
         fig, ax = plt.subplots(figsize=(7, 4.5))
         points = []
@@ -82,6 +56,6 @@ def plot_benchmark(doc: Mapping[str, Any], out: Path) -> dict[str, dict]:
         ax.set_title(f"{doc.get('scenario', '')}: {domain}, errors against test cost")
         ax.legend(fontsize=8)
         name = f"benchmark-{domain}-pareto"
-        drawn[name] = {"front": [list(p) for p in front], "files": _save(fig, out, name)}
+        drawn[name] = {"front": [list(p) for p in front], "files": save_figure(fig, out, name)}
         plt.close(fig)
     return drawn

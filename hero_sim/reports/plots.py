@@ -25,27 +25,11 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from hero_sim.errors import CSHeroError, OutputError
+from hero_sim.errors import OutputError
 from hero_sim.reports.benchmark_plots import plot_benchmark
+from hero_sim.reports.figures import PlotError, pyplot, save_figure
 
-INSTALL_HINT = 'matplotlib is needed for plots: pip install "cs-hero[plots]"'
 FIG2_CELL = (4, 3)  # (irrelevant, cost condition) of figures 2 and 3
-FORMATS = ("png", "svg")
-
-
-class PlotError(CSHeroError):
-    """A document that cannot be plotted, or matplotlib missing."""
-
-
-def _pyplot():
-    try:
-        import matplotlib
-    except ImportError:
-        raise PlotError(INSTALL_HINT) from None
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _cell(cells, irrelevant: int, condition: int) -> Mapping | None:
@@ -62,18 +46,6 @@ def _learners(cells) -> list[str]:
             if n not in names:
                 names.append(n)
     return names
-
-
-def _save(fig, out: Path, name: str) -> list[str]:
-    written = []
-    for ext in FORMATS:
-        path = out / f"{name}.{ext}"
-        try:
-            fig.savefig(path, dpi=110, bbox_inches="tight")
-        except OSError as exc:
-            raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None
-        written.append(str(path))
-    return written
 
 
 def _drawn_lines(ax) -> dict[str, dict]:
@@ -132,7 +104,7 @@ def _bar_figure(plt, labels, values, ylabel, title):
 
 def plot_grid(cells, out: Path) -> dict[str, dict]:
     """Figures 2-7 from the synthetic grid's cells (see the module doc)."""
-    plt = _pyplot()
+    plt = pyplot()
     learners = _learners(cells)
     drawn: dict[str, dict] = {}
     irr_c, cond_c = FIG2_CELL
@@ -146,7 +118,7 @@ def plot_grid(cells, out: Path) -> dict[str, dict]:
             fig, ax = _bar_figure(
                 plt, learners, vals, ylabel, f"{title}: {irr_c} irrelevant, condition {cond_c}"
             )
-            drawn[name] = {"bars": _drawn_bars(ax), "files": _save(fig, out, name)}
+            drawn[name] = {"bars": _drawn_bars(ax), "files": save_figure(fig, out, name)}
             plt.close(fig)
     conds = sorted({c["cost_condition"] for c in cells if c["irrelevant"] == irr_c})
     irrs = sorted({c["irrelevant"] for c in cells if c["cost_condition"] == cond_c})
@@ -171,14 +143,14 @@ def plot_grid(cells, out: Path) -> dict[str, dict]:
         fig, ax = _line_figure(
             plt, cells, learners, xs, pick, metric, xlabel, ylabel, title, optimal
         )
-        drawn[name] = {"lines": _drawn_lines(ax), "files": _save(fig, out, name)}
+        drawn[name] = {"lines": _drawn_lines(ax), "files": save_figure(fig, out, name)}
         plt.close(fig)
     return drawn
 
 
 def plot_traces(learners: Mapping[str, Mapping], out: Path, title: str = "") -> dict[str, dict]:
     """Cumulative cost and errors per object (first run), cost after convergence."""
-    plt = _pyplot()
+    plt = pyplot()
     drawn: dict[str, dict] = {}
     with_trace = {n: b for n, b in learners.items() if b.get("trace")}
     for name, key, ylabel in (
@@ -198,7 +170,7 @@ def plot_traces(learners: Mapping[str, Mapping], out: Path, title: str = "") -> 
         ax.set_title(f"{title}: {ylabel} per object (first run)".lstrip(": "))
         ax.legend()
         ax.grid(alpha=0.3)
-        drawn[name] = {"lines": _drawn_lines(ax), "files": _save(fig, out, name)}
+        drawn[name] = {"lines": _drawn_lines(ax), "files": save_figure(fig, out, name)}
         plt.close(fig)
     names = [n for n, b in learners.items() if b.get("asymptotic_avg_cost") is not None]
     if names:
@@ -208,7 +180,7 @@ def plot_traces(learners: Mapping[str, Mapping], out: Path, title: str = "") -> 
         )
         drawn["cost_after_convergence"] = {
             "bars": _drawn_bars(ax),
-            "files": _save(fig, out, "cost_after_convergence"),
+            "files": save_figure(fig, out, "cost_after_convergence"),
         }
         plt.close(fig)
     return drawn

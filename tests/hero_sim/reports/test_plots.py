@@ -10,7 +10,7 @@ import pytest
 pytest.importorskip("matplotlib")
 
 from hero_sim.cli import main  # noqa: E402
-from hero_sim.reports import plots  # noqa: E402
+from hero_sim.reports import figures, plots  # noqa: E402
 
 pytestmark = pytest.mark.slow  # matplotlib draws every figure
 
@@ -106,4 +106,4 @@ def test_missing_matplotlib_names_the_extra(monkeypatch):
 
     monkeypatch.setattr(builtins, "__import__", fake)
     with pytest.raises(plots.PlotError, match=r'pip install "cs-hero\[plots\]"'):
-        plots._pyplot()
+        figures.pyplot()
