@@ -34,7 +34,7 @@ from hero_sim.reports.grasp_matrix import (
 )
 from hero_sim.results import write_json
 from hero_sim.scenarios.base import read_toml
-from hero_sim.sweep.executors import quiet_worker
+from hero_sim.sweep.executors import quiet_worker, workers_start_quiet
 from hero_sim.world.catalog import TABLE8_EXTRA, TEST, TRAINING, get_object, objects_of
 
 from .outputs import check_writable, human_stream
@@ -81,11 +81,10 @@ def _rows(jobs: list, workers: int, start: float) -> tuple[dict, int]:
     lost: the matrix keeps nothing of an unfinished run)."""
     rows: dict = {}
     simulated = 0
-    pool = (
-        multiprocessing.get_context("spawn").Pool(workers, initializer=quiet_worker)
-        if workers > 1
-        else None
-    )
+    pool = None
+    if workers > 1:
+        with workers_start_quiet():
+            pool = multiprocessing.get_context("spawn").Pool(workers, initializer=quiet_worker)
     finished = False
     try:
         results = pool.imap(_row, jobs) if pool else map(_row, jobs)

@@ -30,6 +30,7 @@ import traceback
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
 from contextvars import ContextVar
 from dataclasses import dataclass
 from typing import Any, Protocol
@@ -131,6 +132,23 @@ def quiet_worker() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+@contextmanager
+def workers_start_quiet() -> Iterator[None]:
+    """Start pool workers inside this: they begin with Ctrl-C ignored. A spawned worker
+    inherits an ignored SIGINT through its exec, and Python then installs no
+    KeyboardInterrupt handler, so a Ctrl-C that reaches the process group while a worker
+    is still importing (before its initializer's :func:`quiet_worker`) prints no
+    traceback. The parent ignores it only for the moment the workers are launched."""
+    if threading.current_thread() is not threading.main_thread():
+        yield  # only the main thread may change signal dispositions
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def _init_worker(queue: Any, parent: int | None = None) -> None:
     """A pool worker's start: its progress goes to ``queue``; it watches its parent."""
     quiet_worker()
@@ -219,7 +237,8 @@ class ProcessExecutor:
         )
         finished = False
         try:
-            pending = {pool.submit(_call, fn, spec): i for i, spec in enumerate(specs)}
+            with workers_start_quiet():  # the pool launches its workers at these submits
+                pending = {pool.submit(_call, fn, spec): i for i, spec in enumerate(specs)}
             while pending:
                 done, _ = wait(pending, return_when=FIRST_COMPLETED)
                 for future in done:
