@@ -117,8 +117,9 @@ def test_the_grasp_matrix_stops_its_pool(tmp_path, sig, group):
 @pytest.mark.physics
 @pytest.mark.parametrize("sig, group", WAYS[:2])
 def test_sensing_stops(tmp_path, sig, group):
-    # Sensing one object takes about 1.4 s after MuJoCo loads on an idle machine: a short
-    # settle sends the signal while it senses, not after it has finished.
+    # Sensing one object takes about 1.4 s after MuJoCo loads on an idle machine. The
+    # signal goes 0.6 s after: past the imports (a library that imports its optional parts
+    # under `except BaseException` would swallow it), before the sensing ends.
     argv = ["sense", "tumbler-16oz-upright"]
-    result = interrupt(argv, sig, group, "mujoco", tmp_path, settle=0.2)
+    result = interrupt(argv, sig, group, "mujoco", tmp_path, settle=0.6)
     check(result, "interrupted")
